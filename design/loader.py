@@ -1,0 +1,151 @@
+"""Read a TOML design file into a validated, frozen, SI :class:`Design`."""
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import tomllib
+from dataclasses import dataclass, asdict
+from pathlib import Path
+
+from .errors import DesignError
+from .sections import SECTIONS, CHECKS
+
+#: Keys of the top-level [design] table.
+META_KEYS = ("name", "description")
+
+
+@dataclass(frozen=True)
+class Design:
+    """A loaded design: ``name``, ``path`` and one frozen SI record per section."""
+
+    name: str
+    description: str
+    path: str
+    sections: tuple
+
+    def __getattr__(self, item):
+        for name, record in object.__getattribute__(self, "sections"):
+            if name == item:
+                return record
+        raise AttributeError(f"design has no section {item!r}; sections: "
+                             + ", ".join(n for n, _ in object.__getattribute__(self, "sections")))
+
+    def canonical(self, section: str) -> dict:
+        """The SI values of one section, as plain JSON-able data (for cache keys)."""
+        return asdict(getattr(self, section))
+
+    def digest(self) -> str:
+        """SHA-256 of all canonical SI values: the design hash printed in reports."""
+        data = {name: asdict(rec) for name, rec in self.sections}
+        return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _suggest(key, valid):
+    close = difflib.get_close_matches(key, valid, n=1, cutoff=0.6)
+    return f"; did you mean {close[0]!r}?" if close else f"; valid keys: {', '.join(valid)}"
+
+
+def _check_type(field, value):
+    """Return an error text, or None when ``value`` has the field's type."""
+    if field.kind is float:
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    elif field.kind is int:
+        ok = isinstance(value, int) and not isinstance(value, bool)
+    elif field.kind is list:
+        want = (int, float) if field.item is float else (str,)
+        ok = isinstance(value, list) and all(isinstance(v, want) and not isinstance(v, bool) for v in value)
+        if ok and not value:
+            return "expected a non-empty list"
+    else:
+        ok = isinstance(value, field.kind)
+    if ok:
+        return None
+    kind = f"list of {field.item.__name__}" if field.kind is list else field.kind.__name__
+    return f"expected {kind}, got {type(value).__name__} {value!r}"
+
+
+def _section_values(path, section, table, problems):
+    where = f"[{section.name}]"
+    if not isinstance(table, dict):
+        problems.append(f"{where} must be a table, got {type(table).__name__}")
+        return None
+    for key in table:
+        if key not in section.keys():
+            problems.append(f"{where} unknown key {key!r}{_suggest(key, section.keys())}")
+    values = {}
+    for f in section.fields:
+        if f.key not in table:
+            if f.required:
+                problems.append(f"{where} missing key {f.key!r} ({f.doc} Allowed: {f.range_text()})")
+                continue
+            raw = f.default
+        else:
+            raw = table[f.key]
+            err = _check_type(f, raw)
+            if err:
+                problems.append(f"{where} {f.key}: {err}")
+                continue
+            if f.choices and raw not in f.choices:
+                problems.append(f"{where} {f.key} = {raw!r} is not allowed; {f.range_text()}"
+                                + _suggest(raw, list(f.choices)).replace("valid keys", "valid choices"))
+                continue
+            if not f.in_range(raw):
+                problems.append(f"{where} {f.key} = {raw!r} is out of range; allowed: {f.range_text()}")
+                continue
+        values[f.si] = f.to_si(raw)
+    return values
+
+
+def load_design(path) -> Design:
+    """Load and validate a design file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A TOML file with a ``[design]`` table and one table per section of
+        :data:`design.sections.SECTIONS`.
+
+    Returns
+    -------
+    Design
+
+    Raises
+    ------
+    DesignError
+        With every problem found, each naming the table, the key and what is allowed.
+    """
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DesignError(path, ["file not found"]) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise DesignError(path, [f"TOML syntax error: {exc}"]) from None
+    problems = []
+    meta = data.get("design", {})
+    for key in data:
+        if key != "design" and key not in SECTIONS:
+            problems.append(f"unknown table [{key}]{_suggest(key, ['design', *SECTIONS])}")
+    for key in meta:
+        if key not in META_KEYS:
+            problems.append(f"[design] unknown key {key!r}{_suggest(key, list(META_KEYS))}")
+    name = meta.get("name", path.stem)
+    if not isinstance(name, str) or not name.replace("-", "").replace("_", "").isalnum():
+        problems.append(f"[design] name = {name!r}: expected letters, digits, '-' or '_' (it names the results folder)")
+    records = []
+    for sname, section in SECTIONS.items():
+        if sname not in data:
+            problems.append(f"missing table [{sname}] ({section.doc})")
+            continue
+        values = _section_values(path, section, data[sname], problems)
+        if values is None or len(values) < len(section.fields):
+            continue
+        check = CHECKS.get(sname)
+        if check:
+            check(values, lambda key, msg, s=sname: problems.append(f"[{s}] {key}: {msg}"))
+        records.append((sname, section.record_type()(**values)))
+    if problems:
+        raise DesignError(path, problems)
+    return Design(name=name, description=str(meta.get("description", "")), path=str(path),
+                  sections=tuple(records))

@@ -1,0 +1,110 @@
+"""Stage 'excitation': k(t) as a Fourier series, static transmission error, backlash.
+
+With ``stiffness_source = "fe"`` the single-pair stiffness of the FE stage is
+superposed over the tooth pitch and fitted; with ``"paper-table2"`` the
+paper's coefficients are used as they are.
+"""
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+
+from . import backlash, fourier, mesh_stiffness, transmission_error
+from runner.atomic import write_json
+
+SAMPLES_PER_PERIOD = 720
+
+
+def _from_fe(design, inputs):
+    stiff, tca = inputs["stiffness"], inputs["tca"]
+    z1 = design.gear.teeth_pinion
+    pitch = 2.0 * math.pi / z1
+    phi_s, K_s = np.asarray(stiff["phi_rad"]), np.asarray(stiff["K_N_per_m"])
+    phi = phi_s[0] + np.linspace(0.0, pitch, SAMPLES_PER_PERIOD, endpoint=False)
+    k, pairs = mesh_stiffness.comprehensive(phi, phi_s, K_s, pitch)
+    phase = (phi - phi_s[0]) * z1
+    a, b, r_rms, r_max = fourier.fit(phase, k, design.excitation.fourier_order)
+    # the FE positions themselves, folded into one mesh period, for the plot
+    k_at_samples, _ = mesh_stiffness.comprehensive(phi_s, phi_s, K_s, pitch)
+    raw_phase = np.mod((phi_s - phi_s[0]) * z1, 2 * math.pi)
+    return dict(a=a, b=b, phase=phase, k_superposed=k, pairs=pairs, fit_rms=r_rms, fit_max=r_max,
+                raw_phase=raw_phase, raw_k=k_at_samples, single_phi=phi_s, single_K=K_s,
+                contact_ratio=float(tca.get("contact_ratio", mesh_stiffness.contact_ratio(phi_s[-1] - phi_s[0], pitch))))
+
+
+def compute(design, inputs, ctx):
+    ex, z1 = design.excitation, design.gear.teeth_pinion
+    omega_mesh = design.load.speed_pinion_rad_per_s * z1
+    table2 = dict(a=np.array(ex.table2_a_N_per_m), b=np.array(ex.table2_b_N_per_m))
+    if ex.stiffness_source == "fe":
+        out = _from_fe(design, inputs)
+    else:
+        phase = np.linspace(0.0, 2 * math.pi, SAMPLES_PER_PERIOD, endpoint=False)
+        out = dict(a=table2["a"], b=table2["b"], phase=phase, k_superposed=None, pairs=None,
+                   fit_rms=0.0, fit_max=0.0, raw_phase=None, raw_k=None, single_phi=None, single_K=None,
+                   contact_ratio=None)
+    k_curve = fourier.evaluate(out["a"], out["b"], out["phase"])
+    F0 = design.load.torque_pinion_N_m / design.dynamics.base_radius_pinion_m
+    delta = transmission_error.load_deformation(k_curve, F0)
+    if ex.include_load_deformation:
+        da, db, *_ = fourier.fit(out["phase"], delta, ex.fourier_order)
+    else:
+        da = db = np.zeros(1)
+    out.update(
+        source=ex.stiffness_source,
+        table2_a=table2["a"], table2_b=table2["b"],
+        k_fit=k_curve,
+        omega_mesh_rad_per_s=omega_mesh,
+        ste_amplitude_m=transmission_error.manufacturing_amplitude(ex.pitch_error_pinion_m, ex.pitch_error_gear_m),
+        ste_omega_rad_per_s=transmission_error.frequency(design.load.speed_pinion_rad_per_s, z1, ex.ste_repeats),
+        ste_phase_rad=ex.ste_phase_rad,
+        ste_repeats=ex.ste_repeats,
+        load_deformation_m=delta,
+        delta_a=da, delta_b=db,
+        half_backlash_m=backlash.half_backlash(ex.backlash_m),
+        static_force_N=F0,
+    )
+    return out
+
+
+def _summary(r):
+    k = r["k_fit"]
+    s = dict(stiffness_source=r["source"],
+             stiffness_mean_N_per_m=float(r["a"][0]),
+             stiffness_min_N_per_m=float(k.min()), stiffness_max_N_per_m=float(k.max()),
+             stiffness_ripple_peak_to_peak_N_per_m=float(k.max() - k.min()),
+             fourier_order=int(len(r["a"]) - 1),
+             fit_residual_rms_N_per_m=r["fit_rms"], fit_residual_max_N_per_m=r["fit_max"],
+             mesh_frequency_Hz=r["omega_mesh_rad_per_s"] / (2 * math.pi),
+             ste_manufacturing_amplitude_m=r["ste_amplitude_m"],
+             ste_frequency_Hz=r["ste_omega_rad_per_s"] / (2 * math.pi), ste_repeats=r["ste_repeats"],
+             load_deformation_mean_m=float(np.mean(r["load_deformation_m"])),
+             half_backlash_m=r["half_backlash_m"], static_mesh_force_N=r["static_force_N"])
+    if r["pairs"] is not None:
+        s.update(pairs_in_contact_min=int(r["pairs"].min()), pairs_in_contact_max=int(r["pairs"].max()),
+                 contact_ratio=r["contact_ratio"])
+    return s
+
+
+def write(result, outdir, design):
+    from . import plots
+    write_json(outdir / "summary.json", _summary(result))
+    with open(outdir / "fourier_coefficients.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["order", "a_N_per_m", "b_N_per_m", "paper_table2_a_N_per_m", "paper_table2_b_N_per_m"])
+        t2a, t2b = result["table2_a"], result["table2_b"]
+        for j in range(max(len(result["a"]), len(t2a))):
+            val = lambda arr: f"{arr[j]:.6e}" if j < len(arr) else ""
+            w.writerow([j, val(result["a"]), val(result["b"]), val(t2a), val(t2b)])
+    with open(outdir / "mesh_stiffness.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["mesh_phase_rad", "k_fit_N_per_m", "k_superposed_N_per_m", "pairs_in_contact", "load_deformation_m"])
+        for i, ph in enumerate(result["phase"]):
+            sup = "" if result["k_superposed"] is None else f"{result['k_superposed'][i]:.6e}"
+            pr = "" if result["pairs"] is None else int(result["pairs"][i])
+            w.writerow([f"{ph:.6f}", f"{result['k_fit'][i]:.6e}", sup, pr, f"{result['load_deformation_m'][i]:.6e}"])
+    plots.stiffness(result, outdir / "mesh_stiffness.png")
+    plots.transmission_error(result, outdir / "transmission_error.png")
+    plots.backlash(result, outdir / "backlash.png")

@@ -1,0 +1,106 @@
+"""What a running stage gets besides its inputs: progress, logging, a cached parallel map."""
+from __future__ import annotations
+
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor, as_completed
+import multiprocessing
+
+from tqdm import tqdm
+
+from . import atomic
+
+#: One BLAS/MKL/OpenMP thread per worker process: the workers are the parallelism.
+SINGLE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                     "NUMBA_NUM_THREADS": "1"}
+
+
+def make_executor(jobs: int, dask_scheduler: str | None = None):
+    """A ``concurrent.futures.Executor`` for independent items, or None to run inline.
+
+    ``dask_scheduler`` (an address such as ``tcp://127.0.0.1:8786``) runs the
+    items on a Dask cluster through ``distributed.Client.get_executor()``.
+    """
+    if dask_scheduler:
+        from distributed import Client
+        client = Client(dask_scheduler)
+        executor = client.get_executor()
+        executor._gearpair_client = client  # closed with the executor
+        return executor
+    if jobs <= 1:
+        return None
+    saved = {k: os.environ.get(k) for k in SINGLE_THREAD_ENV}
+    os.environ.update(SINGLE_THREAD_ENV)  # inherited by the spawned workers
+    try:
+        return ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def close_executor(executor) -> None:
+    if executor is None:
+        return
+    executor.shutdown(wait=True)
+    client = getattr(executor, "_gearpair_client", None)
+    if client is not None:
+        client.close()
+
+
+class StageContext:
+    """Handed to ``compute(design, inputs, ctx)``."""
+
+    def __init__(self, stage_name, key, cache, executor=None, jobs=1, force=False, quiet=False):
+        self.stage_name, self.key, self.cache = stage_name, key, cache
+        self.executor, self.jobs, self.force, self.quiet = executor, jobs, force, quiet
+        self.items_computed = 0
+        self.items_cached = 0
+
+    def log(self, msg: str) -> None:
+        if not self.quiet:
+            print(f"  [{self.stage_name}] {msg}", file=sys.stderr, flush=True)
+
+    def progress(self, iterable=None, total=None, desc=None):
+        return tqdm(iterable, total=total, desc=f"  {desc or self.stage_name}", file=sys.stderr,
+                    disable=self.quiet, mininterval=1.0, leave=False)
+
+    def map_items(self, fn, items, keys, desc=None) -> list:
+        """``[fn(item) for item in items]``, each result cached on its own under its key.
+
+        Items already in the cache are loaded; the others run through the
+        executor (or inline), and each result is stored as soon as it is done,
+        so an interrupted run resumes where it stopped.
+        """
+        items, keys = list(items), [str(k) for k in keys]
+        if len(set(keys)) != len(keys):
+            raise ValueError(f"{self.stage_name}: item keys must be unique")
+        paths = [self.cache.item_path(self.stage_name, self.key, k) for k in keys]
+        results = [None] * len(items)
+        todo = []
+        for i, path in enumerate(paths):
+            if path.is_file() and not self.force:
+                results[i] = atomic.read_pickle(path)
+                self.items_cached += 1
+            else:
+                todo.append(i)
+        bar = self.progress(total=len(items), desc=desc)
+        bar.update(len(items) - len(todo))
+
+        def done(i, value):
+            atomic.write_pickle(paths[i], value)
+            results[i] = value
+            self.items_computed += 1
+            bar.update(1)
+
+        if self.executor is None:
+            for i in todo:
+                done(i, fn(items[i]))
+        else:
+            futures = {self.executor.submit(fn, items[i]): i for i in todo}
+            for fut in as_completed(futures):
+                done(futures[fut], fut.result())
+        bar.close()
+        return results

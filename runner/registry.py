@@ -1,0 +1,98 @@
+"""The pipeline's stages, declared once: what each reads and what it follows."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One stage of the pipeline.
+
+    Parameters
+    ----------
+    name : str
+        Stage name (also its results folder).
+    module : str
+        Project module with ``compute(design, inputs, ctx)`` and ``write(result, outdir, design)``.
+    reads : tuple of str
+        Design sections whose SI values enter the stage's cache key.
+    after : tuple of str, or callable(design) -> tuple of str
+        Upstream stages whose results are the stage's ``inputs``.
+    libraries : tuple of str
+        Distributions whose versions enter the cache key.
+    doc : str
+        One line for ``--list-stages``.
+    """
+
+    name: str
+    module: str
+    reads: tuple
+    after: tuple | Callable
+    libraries: tuple
+    doc: str
+
+    def upstream(self, design) -> tuple:
+        return tuple(self.after(design)) if callable(self.after) else tuple(self.after)
+
+
+def _excitation_after(design):
+    return ("tca", "stiffness") if design.excitation.stiffness_source == "fe" else ()
+
+
+_NUM = ("numpy", "scipy")
+
+STAGES = (
+    Stage("tca", "geometry.stage", ("gear", "material", "load", "fe"), (), _NUM + ("trimesh", "matplotlib"),
+          "tooth surfaces, unloaded tooth contact analysis, FE positions, tooth solids"),
+    Stage("stiffness", "fem.stage", ("gear", "material", "load", "mesh", "fe"), ("tca",),
+          _NUM + ("gmsh", "scikit-fem", "pypardiso", "meshio", "matplotlib"),
+          "gmsh meshes and frictionless FE contact at every position: single-pair stiffness K = F/delta"),
+    Stage("excitation", "excitation.stage", ("gear", "load", "excitation"), _excitation_after,
+          _NUM + ("matplotlib",),
+          "comprehensive mesh stiffness, Fourier fit, static transmission error, backlash"),
+    Stage("dynamics", "dynamics.stage", ("gear", "load", "excitation", "dynamics"), ("excitation",),
+          _NUM + ("numba", "matplotlib"),
+          "lumped-mass model by RK4: responses of the three readings"),
+    Stage("sensitivity", "dynamics.sensitivity_stage", ("gear", "load", "excitation", "dynamics", "sensitivity"),
+          ("excitation",), _NUM + ("numba", "matplotlib"),
+          "80-120 % studies of stiffness, transmission error and backlash (paper Tables 3-5)"),
+)
+
+BY_NAME = {s.name: s for s in STAGES}
+
+
+class UnknownStageError(KeyError):
+    """A stage name that is not in the registry; the message lists the valid ones."""
+
+    def __init__(self, name):
+        super().__init__(name)
+        self.name = name
+
+    def __str__(self):
+        return f"unknown stage {self.name!r}; valid stages: {', '.join(BY_NAME)}"
+
+
+def get(name: str) -> Stage:
+    try:
+        return BY_NAME[name]
+    except KeyError:
+        raise UnknownStageError(name) from None
+
+
+def plan(design, target: str | None = None) -> list[Stage]:
+    """The stages to run, in order, to reach ``target`` (all stages if None)."""
+    wanted = [get(target)] if target else list(STAGES)
+    needed, order = set(), []
+
+    def visit(stage):
+        if stage.name in needed:
+            return
+        for up in stage.upstream(design):
+            visit(get(up))
+        needed.add(stage.name)
+        order.append(stage)
+
+    for s in wanted:
+        visit(s)
+    return order
