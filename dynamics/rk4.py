@@ -1,0 +1,395 @@
+"""Fixed-step 4th-order Runge-Kutta integration of the gear-pair model (numba-compiled).
+
+The kernel keeps running sums over requested time windows (count, sums of x, x^2, F, F^2, ...),
+so RMS values over a window need no stored history; histories are decimated. The mesh and
+transmission-error phases advance by exact complex rotations, re-synchronised with sin/cos every
+``_RESYNC`` steps, so a step costs a few tens of flops.
+
+With ``split_at_backlash`` a step whose end lies on the other side of x = +-b is split at the
+crossing (located by Illinois iteration on the RK4 sub-step length), which keeps 4th order across
+the kink of the dead zone and times the impacts exactly.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import model as mdl
+
+_RESYNC = 256
+
+# columns of the per-window running sums
+W_COUNT, W_SX, W_SX2, W_SF, W_SF2, W_SKF, W_SKF2, W_FMAX, W_FMIN, W_XMAX, W_XMIN, \
+    W_LOSS, W_IMPACTS, W_BACK, W_SV2 = range(15)
+N_WINDOW_COLUMNS = 15
+
+# columns of the history array
+H_T, H_X, H_V, H_F, H_KF = range(5)
+
+
+@njit(cache=True, inline="always")
+def _dead_zone(x, b):
+    if x > b:
+        return x - b
+    if x < -b:
+        return x + b
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def _region(x, b):
+    if x > b:
+        return 1
+    if x < -b:
+        return -1
+    return 0
+
+
+@njit(cache=True, inline="always")
+def _stiffness(c1, s1, a, bs):
+    """k from cos(w t), sin(w t) by the harmonic recurrence."""
+    k = a[0]
+    cj = 1.0
+    sj = 0.0
+    for j in range(1, a.shape[0]):
+        cn = cj * c1 - sj * s1
+        sj = sj * c1 + cj * s1
+        cj = cn
+        k += a[j] * cj + bs[j - 1] * sj
+    return k
+
+
+@njit(cache=True, inline="always")
+def _accel(x, v, k, q, inv_me, c, b):
+    # q = F0/m_e - e''(t)
+    return q - (c * v + k * _dead_zone(x, b)) * inv_me
+
+
+@njit(cache=True, inline="always")
+def _rk4(x, v, h, k0, q0, kh, qh, k1, q1, inv_me, c, b):
+    """One RK4 step given k and q at the start, middle and end of the step."""
+    a1 = _accel(x, v, k0, q0, inv_me, c, b)
+    x2 = x + 0.5 * h * v
+    v2 = v + 0.5 * h * a1
+    a2 = _accel(x2, v2, kh, qh, inv_me, c, b)
+    x3 = x + 0.5 * h * v2
+    v3 = v + 0.5 * h * a2
+    a3 = _accel(x3, v3, kh, qh, inv_me, c, b)
+    x4 = x + h * v3
+    v4 = v + h * a3
+    a4 = _accel(x4, v4, k1, q1, inv_me, c, b)
+    xn = x + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+    vn = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    return xn, vn
+
+
+@njit(cache=True, inline="always")
+def _kq_at(t, a, bs, w, q_mean, ste_acc, w_e, gamma):
+    """k(t) and q(t) = F0/m_e - e''(t) by direct trigonometry (used off the grid)."""
+    k = _stiffness(math.cos(w * t), math.sin(w * t), a, bs)
+    q = q_mean + ste_acc * math.sin(w_e * t + gamma)
+    return k, q
+
+
+@njit(cache=True)
+def _rk4_direct(t, x, v, h, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b):
+    k0, q0 = _kq_at(t, a, bs, w, q_mean, ste_acc, w_e, gamma)
+    kh, qh = _kq_at(t + 0.5 * h, a, bs, w, q_mean, ste_acc, w_e, gamma)
+    k1, q1 = _kq_at(t + h, a, bs, w, q_mean, ste_acc, w_e, gamma)
+    return _rk4(x, v, h, k0, q0, kh, qh, k1, q1, inv_me, c, b)
+
+
+@njit(cache=True)
+def _split_step(t, x, v, h, region, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b):
+    """Advance by h, splitting at every crossing of x = +-b. Returns x, v, new region, n_crossings."""
+    remaining = h
+    tc = t
+    n_cross = 0
+    for _ in range(8):
+        xe, ve = _rk4_direct(tc, x, v, remaining, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
+        re = _region(xe, b)
+        if re == region:
+            return xe, ve, region, n_cross
+        # boundary crossed first when leaving `region` towards re
+        if region == 0:
+            xb = b if re > 0 else -b
+            new_region = 1 if re > 0 else -1
+        else:
+            xb = b if region > 0 else -b
+            new_region = 0
+        # Illinois iteration on s in (0, remaining): g(s) = x_RK4(s) - xb
+        s_lo, g_lo = 0.0, x - xb
+        s_hi, g_hi = remaining, xe - xb
+        side = 0
+        s = remaining * g_lo / (g_lo - g_hi)
+        xs, vs = xe, ve
+        tol_x = 1e-13 * (abs(xb) + abs(x) + 1e-12)
+        for _it in range(60):
+            s = (s_lo * g_hi - s_hi * g_lo) / (g_hi - g_lo)
+            if not (s_lo < s < s_hi):
+                s = 0.5 * (s_lo + s_hi)
+            xs, vs = _rk4_direct(tc, x, v, s, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
+            g = xs - xb
+            if abs(g) <= tol_x or (s_hi - s_lo) <= 1e-15 * h:
+                break
+            if (g > 0) == (g_lo > 0):
+                s_lo, g_lo = s, g
+                if side == -1:
+                    g_hi *= 0.5
+                side = -1
+            else:
+                s_hi, g_hi = s, g
+                if side == 1:
+                    g_lo *= 0.5
+                side = 1
+        x, v = xs, vs
+        tc += s
+        remaining -= s
+        region = new_region
+        n_cross += 1
+        if remaining <= 1e-15 * h:
+            return x, v, region, n_cross
+    xe, ve = _rk4_direct(tc, x, v, remaining, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
+    return xe, ve, _region(xe, b), n_cross
+
+
+@njit(cache=True)
+def integrate_kernel(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, w, ste_amp, w_e, gamma, b,
+                     force_kx, split, decimate, win_first, win_last, poincare_period,
+                     hist, wins, poinc):
+    """Integrate n_steps RK4 steps of size h from t = 0, state (x0, v0).
+
+    Fills ``hist`` (rows every ``decimate`` steps: t, x, x', F, k f(x)), ``wins`` (running sums per
+    window, columns W_*) and ``poinc`` (t, x, x' at t = p * poincare_period by cubic Hermite
+    interpolation). Step n (t_n = n h) enters window i if win_first[i] <= n <= win_last[i].
+    Returns (x, v, number of stored history rows, number of Poincare points,
+    number of backlash crossings located).
+    """
+    inv_me = 1.0 / m_e
+    q_mean = F_mean * inv_me
+    ste_acc = ste_amp * w_e * w_e          # -e'' = E w_e^2 sin(w_e t + gamma)
+    n_win = win_first.shape[0]
+    for i in range(n_win):
+        wins[i, :] = 0.0
+        wins[i, W_FMAX] = -np.inf
+        wins[i, W_FMIN] = np.inf
+        wins[i, W_XMAX] = -np.inf
+        wins[i, W_XMIN] = np.inf
+    # rotations per half and full step
+    ch, sh = math.cos(0.5 * w * h), math.sin(0.5 * w * h)
+    cf, sf = math.cos(w * h), math.sin(w * h)
+    ceh, seh = math.cos(0.5 * w_e * h), math.sin(0.5 * w_e * h)
+    cef, sef = math.cos(w_e * h), math.sin(w_e * h)
+    cg, sg = math.cos(gamma), math.sin(gamma)
+    x = x0
+    v = v0
+    n_hist = 0
+    n_poinc = 0
+    n_cross_total = 0
+    max_poinc = poinc.shape[0]
+    max_hist = hist.shape[0]
+    t_next_p = 0.0
+    dec_count = 0
+    region = _region(x, b)
+    # phasors at t = 0
+    c1, s1 = 1.0, 0.0
+    ce, se = 1.0, 0.0
+    k_now = _stiffness(c1, s1, a, bs)
+    for n in range(n_steps + 1):
+        t = n * h
+        if n % _RESYNC == 0:
+            c1, s1 = math.cos(w * t), math.sin(w * t)
+            ce, se = math.cos(w_e * t), math.sin(w_e * t)
+            k_now = _stiffness(c1, s1, a, bs)
+        # ---- record the state at t_n
+        kf = k_now * _dead_zone(x, b)
+        if force_kx:
+            F = k_now * x
+        else:
+            F = kf + c * v
+        rg = _region(x, b)
+        for i in range(n_win):
+            if win_first[i] <= n <= win_last[i]:
+                wr = wins[i]
+                wr[W_COUNT] += 1.0
+                wr[W_SX] += x
+                wr[W_SX2] += x * x
+                wr[W_SV2] += v * v
+                wr[W_SF] += F
+                wr[W_SF2] += F * F
+                wr[W_SKF] += kf
+                wr[W_SKF2] += kf * kf
+                if F > wr[W_FMAX]:
+                    wr[W_FMAX] = F
+                if F < wr[W_FMIN]:
+                    wr[W_FMIN] = F
+                if x > wr[W_XMAX]:
+                    wr[W_XMAX] = x
+                if x < wr[W_XMIN]:
+                    wr[W_XMIN] = x
+                if rg == 0:
+                    wr[W_LOSS] += 1.0
+                elif rg < 0:
+                    wr[W_BACK] += 1.0
+                if rg != 0 and region == 0 and n > 0:
+                    wr[W_IMPACTS] += 1.0
+        region = rg
+        if dec_count == 0 and n_hist < max_hist:
+            hist[n_hist, H_T] = t
+            hist[n_hist, H_X] = x
+            hist[n_hist, H_V] = v
+            hist[n_hist, H_F] = F
+            hist[n_hist, H_KF] = kf
+            n_hist += 1
+        dec_count += 1
+        if dec_count == decimate:
+            dec_count = 0
+        if n == n_steps:
+            break
+        # ---- one step
+        k0 = k_now
+        q0 = q_mean + ste_acc * (se * cg + ce * sg)
+        c2 = c1 * ch - s1 * sh
+        s2 = s1 * ch + c1 * sh
+        ce2 = ce * ceh - se * seh
+        se2 = se * ceh + ce * seh
+        kh = _stiffness(c2, s2, a, bs)
+        qh = q_mean + ste_acc * (se2 * cg + ce2 * sg)
+        c3 = c1 * cf - s1 * sf
+        s3 = s1 * cf + c1 * sf
+        ce3 = ce * cef - se * sef
+        se3 = se * cef + ce * sef
+        k1 = _stiffness(c3, s3, a, bs)
+        q1 = q_mean + ste_acc * (se3 * cg + ce3 * sg)
+        xo, vo = x, v
+        xn, vn = _rk4(x, v, h, k0, q0, kh, qh, k1, q1, inv_me, c, b)
+        if split and _region(xn, b) != region:
+            xn, vn, _r, nc = _split_step(t, x, v, h, region, a, bs, w, q_mean, ste_acc, w_e, gamma,
+                                         inv_me, c, b)
+            n_cross_total += nc
+        # ---- Poincare points inside (t, t + h]
+        if poincare_period > 0.0:
+            while n_poinc < max_poinc and t_next_p <= t + h:
+                u = max(0.0, (t_next_p - t) / h)
+                ao = _accel(xo, vo, k0, q0, inv_me, c, b)
+                an = _accel(xn, vn, k1, q1, inv_me, c, b)
+                h00 = (1 + 2 * u) * (1 - u) ** 2
+                h10 = u * (1 - u) ** 2
+                h01 = u * u * (3 - 2 * u)
+                h11 = u * u * (u - 1)
+                poinc[n_poinc, 0] = t_next_p
+                poinc[n_poinc, 1] = h00 * xo + h10 * h * vo + h01 * xn + h11 * h * vn
+                poinc[n_poinc, 2] = h00 * vo + h10 * h * ao + h01 * vn + h11 * h * an
+                n_poinc += 1
+                t_next_p = n_poinc * poincare_period
+        x, v = xn, vn
+        c1, s1, ce, se = c3, s3, ce3, se3
+        k_now = k1
+    return x, v, n_hist, n_poinc, n_cross_total
+
+
+# ----------------------------------------------------------------------------------------------
+def initial_state(model, settings):
+    """(x0 in m, x'0 in m/s) for the settings' start option."""
+    if settings.start == mdl.START_REST:
+        return 0.0, 0.0
+    return mdl.static_equilibrium_m(model, 0.0), 0.0
+
+
+def window_statistics(sums):
+    """Turn one row of running sums into statistics (SI, unit-named keys)."""
+    n = sums[W_COUNT]
+    if n <= 0:
+        raise ValueError("the RMS window holds no time step")
+    return {
+        "samples": int(n),
+        "x_mean_m": sums[W_SX] / n,
+        "x_rms_m": math.sqrt(sums[W_SX2] / n),
+        "v_rms_m_per_s": math.sqrt(sums[W_SV2] / n),
+        "F_mean_N": sums[W_SF] / n,
+        "F_rms_N": math.sqrt(sums[W_SF2] / n),
+        "F_max_N": sums[W_FMAX],
+        "F_min_N": sums[W_FMIN],
+        "elastic_force_mean_N": sums[W_SKF] / n,
+        "elastic_force_rms_N": math.sqrt(sums[W_SKF2] / n),
+        "x_max_m": sums[W_XMAX],
+        "x_min_m": sums[W_XMIN],
+        "contact_loss_fraction": sums[W_LOSS] / n,
+        "back_side_contact_fraction": sums[W_BACK] / n,
+        "impacts": int(sums[W_IMPACTS]),
+    }
+
+
+def simulate(model, settings, windows=((0.0, None),), poincare=True, n_steps=None):
+    """Integrate one case and return histories, per-window statistics and a Poincare section.
+
+    Parameters
+    ----------
+    model : dynamics.model.GearPairModel
+    settings : dynamics.model.SimulationSettings
+    windows : sequence of (t_start_s, t_end_s)
+        RMS windows (s); t_end None means the end of the run. Samples at grid times t_n with
+        t_start <= t_n <= t_end (both ends included) enter the window.
+    poincare : bool
+        Record (t, x, x') once per mesh period, at t = p T_mesh.
+    n_steps : int or None
+        Override round(duration_s / step_s).
+
+    Returns
+    -------
+    dict with ``history`` (dict of arrays t_s, x_m, v_m_per_s, F_N, elastic_force_N),
+    ``windows`` (list of statistics dicts with t_start_s / t_end_s), ``poincare`` (dict of
+    arrays t_s, x_m, v_m_per_s), ``final_state`` (x_m, v_m_per_s), ``backlash_crossings_located``.
+    """
+    mdl.validate_settings(settings, model)
+    h = float(settings.step_s)
+    if n_steps is None:
+        n_steps = int(round(settings.duration_s / h))
+    t_end = n_steps * h
+    first, last = [], []
+    for w0, w1 in windows:
+        w1 = t_end if w1 is None else float(w1)
+        mdl.validate_window((w0, w1), t_end, h)
+        first.append(int(math.ceil(float(w0) / h - 1e-9)))
+        last.append(int(math.floor(w1 / h + 1e-9)))
+    win_first = np.array(first, dtype=np.int64)
+    win_last = np.array(last, dtype=np.int64)
+    if settings.history_interval_s is None:
+        decimate = max(1, int(round(1e-5 / h)))
+    else:
+        decimate = max(1, int(round(settings.history_interval_s / h)))
+    hist = np.empty((n_steps // decimate + 1, 5))
+    wins = np.zeros((len(first), N_WINDOW_COLUMNS))
+    T_mesh = 1.0 / mdl.mesh_frequency_Hz(model)
+    n_p = int(t_end / T_mesh) + 2 if poincare else 0
+    poinc = np.zeros((n_p, 3))
+    x0, v0 = initial_state(model, settings)
+    a = np.array(model.stiffness_cos_N_per_m, dtype=float)
+    bs = np.array(model.stiffness_sin_N_per_m, dtype=float)
+    xf, vf, nh, npn, ncross = integrate_kernel(
+        x0, v0, h, n_steps, mdl.equivalent_mass_kg(model), mdl.damping_N_s_per_m(model), mdl.mean_load_N(model),
+        a, bs, mdl.mesh_angular_frequency_rad_s(model), model.ste_amplitude_m,
+        mdl.ste_angular_frequency_rad_s(model), model.ste_phase_rad, model.half_backlash_m,
+        settings.force_definition == mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT, bool(settings.split_at_backlash),
+        decimate, win_first, win_last, T_mesh if poincare else 0.0, hist, wins, poinc)
+    hist = hist[:nh]
+    stats = []
+    for i, (w0, w1) in enumerate(windows):
+        s = window_statistics(wins[i])
+        s["t_start_s"] = float(w0)
+        s["t_end_s"] = t_end if w1 is None else float(w1)
+        s["impacts_per_mesh_period"] = s["impacts"] / ((s["t_end_s"] - s["t_start_s"]) / T_mesh)
+        stats.append(s)
+    return {
+        "history": {"t_s": hist[:, H_T].copy(), "x_m": hist[:, H_X].copy(), "v_m_per_s": hist[:, H_V].copy(),
+                    "F_N": hist[:, H_F].copy(), "elastic_force_N": hist[:, H_KF].copy()},
+        "windows": stats,
+        "poincare": {"t_s": poinc[:npn, 0].copy(), "x_m": poinc[:npn, 1].copy(), "v_m_per_s": poinc[:npn, 2].copy()},
+        "final_state": (float(xf), float(vf)),
+        "backlash_crossings_located": int(ncross),
+        "n_steps": int(n_steps),
+        "step_s": h,
+        "history_interval_s": decimate * h,
+    }
