@@ -1,0 +1,253 @@
+"""gmsh meshing helpers: graded quadratic tetrahedral meshes for contact.
+
+A geometry is built by a caller-supplied function ``build(gmsh)`` that creates
+OCC entities and physical groups in the current gmsh model. This module sets a
+size field (small near a contact point or path, graded away), meshes headless,
+elevates to second order (gmsh places mid-side nodes on the CAD surfaces),
+optionally projects the nodes of named surfaces onto their analytic surface,
+and returns a scikit-fem ``MeshTet2`` with the physical groups as facet and
+node sets, plus mesh-quality figures.
+
+All lengths in metres.
+"""
+from __future__ import annotations
+
+import logging
+import threading
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+from scipy.spatial import cKDTree
+from skfem import MeshTet1, MeshTet2
+
+logging.getLogger("skfem").setLevel(logging.ERROR)
+
+# gmsh tet10 mid-side node k (k = 4..9) lies on the edge between these vertices
+_GMSH_TET10_EDGES = np.array([[0, 1], [1, 2], [2, 0], [3, 0], [3, 2], [3, 1]])
+
+
+@dataclass
+class VolumeMesh:
+    """A quadratic tetrahedral mesh with named boundary sets.
+
+    Attributes
+    ----------
+    mesh : skfem.MeshTet2
+        Curved P2 mesh [m]; node (P2 DOF) i is at ``mesh.doflocs[:, i]``.
+    facets : dict[str, ndarray]
+        Physical surface name -> skfem facet indices.
+    nodes : dict[str, ndarray]
+        Physical surface name -> P2 node indices (vertices and mid-side nodes)
+        of those facets.
+    quality : dict[str, float]
+        min/mean gamma and min/mean SICN of the tetrahedra, element count.
+    """
+
+    mesh: MeshTet2
+    facets: dict = field(default_factory=dict)
+    nodes: dict = field(default_factory=dict)
+    quality: dict = field(default_factory=dict)
+
+    @property
+    def n_nodes(self) -> int:
+        return self.mesh.doflocs.shape[1]
+
+    @property
+    def n_dofs(self) -> int:
+        return 3 * self.n_nodes
+
+
+def point_size_field(centre, h_contact: float, h_max: float,
+                     r_inner: float, grading: float = 0.3) -> Callable:
+    """Size h(x) = h_contact within r_inner of a point, growing linearly.
+
+    ``h = min(h_max, h_contact + grading * max(0, d - r_inner))``, d the
+    distance to ``centre`` [m].
+    """
+    c = np.asarray(centre, float)
+
+    def size(x, y, z):
+        d = np.sqrt((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2)
+        return min(h_max, h_contact + grading * max(0.0, d - r_inner))
+
+    return size
+
+
+def path_size_field(path_points, h_contact: float, h_max: float,
+                    r_inner: float, grading: float = 0.3) -> Callable:
+    """Size field refined along a polyline (a contact path).
+
+    Same law as :func:`point_size_field` with d the distance to the nearest
+    point of the densely resampled polyline ``path_points`` (n, 3) [m].
+    """
+    P = np.asarray(path_points, float)
+    seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+    n_sub = np.maximum(1, np.ceil(seg / (0.25 * h_contact)).astype(int))
+    dense = [P[:1]]
+    for i, n in enumerate(n_sub):
+        t = np.linspace(0.0, 1.0, n + 1)[1:, None]
+        dense.append(P[i] + t * (P[i + 1] - P[i]))
+    tree = cKDTree(np.vstack(dense))
+
+    def size(x, y, z):
+        d, _ = tree.query((x, y, z))
+        return min(h_max, h_contact + grading * max(0.0, d - r_inner))
+
+    return size
+
+
+def _init_gmsh(gmsh):
+    main = threading.current_thread() is threading.main_thread()
+    gmsh.initialize(["-noenv"], interruptible=main)
+    gmsh.option.setNumber("General.Terminal", 0)
+
+
+def mesh_volume(build: Callable, size: Callable, order: int = 2,
+                projectors: dict | None = None, optimize: bool = True,
+                seed: int = 0) -> VolumeMesh:
+    """Mesh the geometry made by ``build(gmsh)`` with the size field ``size``.
+
+    Parameters
+    ----------
+    build : callable
+        ``build(gmsh)`` creates the OCC geometry (synchronised) and physical
+        groups: surfaces (dim 2) become facet/node sets by name.
+    size : callable
+        ``size(x, y, z) -> h`` [m], used through a gmsh size callback
+        (size from points, curvature and boundary extension are off).
+    order : int
+        Element order, 2 (P2 curved tetrahedra). Order 1 is only for tests.
+    projectors : dict, optional
+        Physical surface name -> ``f(X) -> X_on_surface`` with X (3, n) [m]:
+        nodes of that surface (vertices and mid-side) are moved onto the
+        analytic surface after meshing.
+    """
+    import gmsh
+
+    _init_gmsh(gmsh)
+    try:
+        gmsh.model.add("body")
+        build(gmsh)
+        gmsh.model.occ.synchronize()
+        for opt in ("Mesh.MeshSizeFromPoints", "Mesh.MeshSizeFromCurvature",
+                    "Mesh.MeshSizeExtendFromBoundary"):
+            gmsh.option.setNumber(opt, 0)
+        gmsh.option.setNumber("Mesh.RandomSeed", seed)
+        gmsh.option.setNumber("Mesh.Algorithm3D", 1)
+        gmsh.model.mesh.setSizeCallback(
+            lambda dim, tag, x, y, z, lc: float(size(x, y, z)))
+        gmsh.model.mesh.generate(3)
+        if optimize:
+            gmsh.model.mesh.optimize("")
+        if order == 2:
+            gmsh.model.mesh.setOrder(2)
+        return _read_back(gmsh, order, projectors or {})
+    finally:
+        gmsh.finalize()
+
+
+def _read_back(gmsh, order: int, projectors: dict) -> VolumeMesh:
+    tags, coords, _ = gmsh.model.mesh.getNodes()
+    X = np.zeros((int(tags.max()) + 1, 3))
+    X[tags] = coords.reshape(-1, 3)
+    etype = 11 if order == 2 else 4
+    etags, enodes = gmsh.model.mesh.getElementsByType(etype)
+    nper = 10 if order == 2 else 4
+    enodes = enodes.reshape(-1, nper).astype(np.int64)
+    q_gamma = gmsh.model.mesh.getElementQualities(etags, "gamma")
+    q_sicn = gmsh.model.mesh.getElementQualities(etags, "minSICN")
+
+    corner_tags = np.unique(enodes[:, :4])
+    vmap = -np.ones(X.shape[0], dtype=np.int64)
+    vmap[corner_tags] = np.arange(corner_tags.size)
+    t = vmap[enodes[:, :4]].T
+    p = X[corner_tags].T
+    # positive orientation for skfem
+    e1, e2, e3 = (p[:, t[k]] - p[:, t[0]] for k in (1, 2, 3))
+    neg = np.einsum("ij,ij->j", np.cross(e1.T, e2.T).T, e3) < 0
+    t1, t2 = t[1].copy(), t[2].copy()
+    t[1, neg], t[2, neg] = t2[neg], t1[neg]
+    m1 = MeshTet1(p, t)
+    m2 = MeshTet2.from_mesh(m1)
+    doflocs = m2.doflocs.copy()
+    nv = m1.nvertices
+    edges = m1.edges  # (2, ne) sorted vertex pairs
+    if order == 2:
+        a = vmap[enodes[:, _GMSH_TET10_EDGES[:, 0]]]
+        b = vmap[enodes[:, _GMSH_TET10_EDGES[:, 1]]]
+        lo, hi = np.minimum(a, b).ravel(), np.maximum(a, b).ravel()
+        mids = enodes[:, 4:].ravel()
+        key_g = lo * nv + hi
+        key_s = edges.min(axis=0) * nv + edges.max(axis=0)
+        order_g = np.argsort(key_g)
+        pos = np.searchsorted(key_g[order_g], key_s)
+        mid_of_edge = mids[order_g[pos]]
+        assert np.all(key_g[order_g[pos]] == key_s)
+        xm = X[mid_of_edge].T
+        chord = 0.5 * (p[:, edges[0]] + p[:, edges[1]])
+        elen = np.linalg.norm(p[:, edges[0]] - p[:, edges[1]], axis=0)
+        assert np.all(np.linalg.norm(xm - chord, axis=0) < 0.5 * elen)
+        doflocs[:, nv:] = xm
+    mesh = MeshTet2(doflocs, m2.t)
+
+    # physical surface groups -> facets and P2 nodes
+    f_sorted = np.sort(mesh.facets, axis=0)
+    key_f = (f_sorted[0] * nv + f_sorted[1]) * nv + f_sorted[2]
+    f_order = np.argsort(key_f)
+    facets, nodes = {}, {}
+    for dim, ptag in gmsh.model.getPhysicalGroups(2):
+        name = gmsh.model.getPhysicalName(dim, ptag) or f"surface_{ptag}"
+        tris = []
+        for ent in gmsh.model.getEntitiesForPhysicalGroup(dim, ptag):
+            types, _, ntags = gmsh.model.mesh.getElements(dim, ent)
+            for ty, nt in zip(types, ntags):
+                npe = gmsh.model.mesh.getElementProperties(ty)[3]
+                tris.append(nt.reshape(-1, npe)[:, :3].astype(np.int64))
+        if not tris:
+            continue
+        tri = np.sort(vmap[np.vstack(tris)], axis=1)
+        key = (tri[:, 0] * nv + tri[:, 1]) * nv + tri[:, 2]
+        pos = np.searchsorted(key_f[f_order], key)
+        fidx = f_order[np.clip(pos, 0, key_f.size - 1)]
+        fidx = np.unique(fidx[key_f[fidx] == key])
+        facets[name] = fidx
+        nodes[name] = facet_nodes(mesh, fidx)
+    for name, proj in projectors.items():
+        idx = nodes[name]
+        mesh.doflocs[:, idx] = proj(mesh.doflocs[:, idx])
+    mesh = MeshTet2(mesh.doflocs, mesh.t)
+    quality = {"min_gamma": float(np.min(q_gamma)),
+               "mean_gamma": float(np.mean(q_gamma)),
+               "min_sicn": float(np.min(q_sicn)),
+               "mean_sicn": float(np.mean(q_sicn)),
+               "n_tets": int(etags.size)}
+    return VolumeMesh(mesh=mesh, facets=facets, nodes=nodes, quality=quality)
+
+
+def facet_nodes(mesh: MeshTet2, facets: np.ndarray) -> np.ndarray:
+    """P2 node indices (3 vertices + 3 mid-side per triangle) of ``facets``."""
+    nv = mesh.nvertices
+    return np.unique(np.concatenate([mesh.facets[:, facets].ravel(),
+                                     nv + mesh.f2e[:, facets].ravel()]))
+
+
+def facet_node_table(mesh: MeshTet2, facets: np.ndarray) -> np.ndarray:
+    """(n_facets, 6) P2 nodes of each facet: v0, v1, v2, m01, m12, m02.
+
+    Mid-side nodes are matched to the facet's vertex pairs, so the table can
+    be used with the standard quadratic-triangle shape functions.
+    """
+    nv = mesh.nvertices
+    v = mesh.facets[:, facets].T
+    e = mesh.f2e[:, facets].T
+    ev = mesh.edges[:, e]  # (2, nf, 3)
+    out = np.zeros((facets.size, 6), dtype=np.int64)
+    out[:, :3] = v
+    for col, (i, j) in zip((3, 4, 5), ((0, 1), (1, 2), (0, 2))):
+        a, b = np.minimum(v[:, i], v[:, j]), np.maximum(v[:, i], v[:, j])
+        lo, hi = ev.min(axis=0), ev.max(axis=0)
+        match = (lo == a[:, None]) & (hi == b[:, None])
+        assert np.all(match.sum(axis=1) == 1)
+        out[:, col] = nv + e[np.arange(facets.size), match.argmax(axis=1)]
+    return out
