@@ -21,12 +21,12 @@ SECTION = Section("gear", "Tooth geometry: paper Table 1, plus the layout the pa
     Field("contact_height_factor", "contact_height_factor", float,
           "Distance l_K of the contact point from the pitch point along the normal, in units of rho1 "
           "(1.0: convex arc centre on the pitch helix, single-arc W-N practice).", "", 0.0, 2.0, default=1.0),
-    Field("addendum_pinion_factor", "addendum_pinion_factor", float, "Pinion addendum / m_n (JB 929-67: 1.2).", "", 0.5, 2.0, default=1.2),
-    Field("dedendum_pinion_factor", "dedendum_pinion_factor", float, "Pinion dedendum / m_n (JB 929-67: 0.3).", "", 0.1, 2.0, default=0.3),
-    Field("addendum_gear_factor", "addendum_gear_factor", float, "Gear addendum / m_n (JB 929-67: about 0).", "", 0.0, 2.0, default=0.0),
-    Field("dedendum_gear_factor", "dedendum_gear_factor", float, "Gear dedendum / m_n (JB 929-67: 1.36).", "", 0.5, 2.5, default=1.36),
-    Field("fillet_radius_factor", "fillet_radius_factor", float, "Root fillet radius / m_n (0.3-0.4).", "", 0.0, 1.0, default=0.35),
-    Field("tip_chamfer_factor", "tip_chamfer_factor", float, "Gear tip chamfer / m_n (about 0.15).", "", 0.0, 0.5, default=0.15),
+    Field("addendum_pinion_factor", "addendum_pinion_factor", float, "Pinion addendum / m_p, m_p = rho1 / 1.5 the profile module (JB 929-67: 1.2).", "", 0.5, 2.0, default=1.2),
+    Field("dedendum_pinion_factor", "dedendum_pinion_factor", float, "Pinion dedendum / m_p (JB 929-67: 0.3).", "", 0.1, 2.0, default=0.3),
+    Field("addendum_gear_factor", "addendum_gear_factor", float, "Gear addendum / m_p (JB 929-67: about 0).", "", 0.0, 2.0, default=0.0),
+    Field("dedendum_gear_factor", "dedendum_gear_factor", float, "Gear dedendum / m_p (JB 929-67: 1.36).", "", 0.5, 2.5, default=1.36),
+    Field("fillet_radius_factor", "fillet_radius_factor", float, "Root fillet radius / m_n (0.3-0.4).", "", 0.0, 1.0, default=0.3),
+    Field("tip_chamfer_factor", "tip_chamfer_factor", float, "Tip chamfer height / m_n (about 0.15), both members.", "", 0.0, 0.5, default=0.15),
 ))
 
 

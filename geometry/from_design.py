@@ -1,0 +1,39 @@
+"""Design file [gear] section -> :class:`geometry.params.GearPairGeometry`.
+
+Conventions (stated in the design schema, docs/geometry.md):
+
+- ``module_reading = "transverse"``: the Table 1 module m is the transverse module of the pinion,
+  so the normal module is m_n = m cos(b1); ``"normal"``: m_n = m.
+- Tooth depths (addendum/dedendum factors) are multiples of the *profile module* m_p = rho1 / 1.5
+  (single-arc JB 929-67 proportions rho1 = 1.5 m_p, rho2 = 1.65 m_p): the contact height
+  l_K sin(a_n) must sit inside the pinion addendum whatever the module reading.
+- Fillet radius and tip chamfer are multiples of m_n.
+- l_K = contact_height_factor x rho1.
+"""
+from __future__ import annotations
+
+import math
+
+from .params import GearPairGeometry, _make
+
+
+def pair_geometry(design) -> GearPairGeometry:
+    """Build the validated pair geometry (SI) from a loaded design.
+
+    Raises
+    ------
+    geometry.params.GeometryError
+        When the design gives an infeasible pair (the message names the quantity).
+    """
+    g = design.gear
+    b1, b2 = g.helix_angle_pinion_rad, g.helix_angle_gear_rad
+    mn = g.module_m * math.cos(b1) if g.module_reading == "transverse" else g.module_m
+    rho1, rho2 = g.profile_radius_pinion_m, g.profile_radius_gear_m
+    mp = rho1 / 1.5
+    return _make(design.name, mn, g.teeth_pinion, g.teeth_gear,
+                 g.face_width_pinion_m, g.face_width_gear_m, math.degrees(g.pressure_angle_rad),
+                 rho1, rho2, math.degrees(g.shaft_angle_rad), math.degrees(b1), math.degrees(b2),
+                 l_K=g.contact_height_factor * rho1,
+                 ha1=g.addendum_pinion_factor * mp, hf1=g.dedendum_pinion_factor * mp,
+                 ha2=g.addendum_gear_factor * mp, hf2=g.dedendum_gear_factor * mp,
+                 fillet=g.fillet_radius_factor * mn, chamfer=g.tip_chamfer_factor * mn)
