@@ -1,0 +1,291 @@
+"""Design parameters of a normal circular-arc gear pair on crossed (or parallel) axes.
+
+All quantities are SI (m, rad).  The model and its frames are described in
+``docs/geometry.md`` (derived from ``/work/shared/design/geometry-model.md``).
+
+A design is a frozen dataclass :class:`GearPairGeometry`; invalid values raise
+:class:`GeometryError` (a ``ValueError``) naming the parameter and the allowed range.
+Feasibility checks that need the surfaces (pointed teeth, contact outside the faces,
+envelope without a solution) are run by :func:`geometry.feasibility.check_feasible`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+import math
+
+import numpy as np
+
+
+class GeometryError(ValueError):
+    """A design parameter is out of range or the design is geometrically infeasible."""
+
+
+def _check(name, value, lo, hi, lo_open=False, hi_open=False, unit=""):
+    ok_lo = value > lo if lo_open else value >= lo
+    ok_hi = value < hi if hi_open else value <= hi
+    if not (np.isfinite(value) and ok_lo and ok_hi):
+        lb = "(" if lo_open else "["
+        rb = ")" if hi_open else "]"
+        raise GeometryError(f"{name} = {value!r}{unit} is outside the allowed range {lb}{lo}, {hi}{rb}{unit}")
+
+
+@dataclass(frozen=True)
+class GearPairGeometry:
+    """Geometry of one pinion (convex drive flank) / gear (concave drive flank) pair.
+
+    Parameters (SI)
+    ----------
+    normal_module : float
+        Normal module m_n [m].
+    z1, z2 : int
+        Tooth numbers of pinion and gear.
+    face_width1, face_width2 : float
+        Face widths [m] of pinion (along its axis z) and gear (along its axis k2).
+    pressure_angle : float
+        Normal pressure angle a_n at the contact point [rad].
+    rho1, rho2 : float
+        Convex (pinion) and concave (gear) normal profile radii [m], rho2 > rho1.
+    shaft_angle : float
+        Shaft angle S [rad]; 0 for parallel axes.
+    helix1, helix2 : float
+        Helix angles b1, b2 at the pitch cylinders [rad]; S = b1 + b2.
+    centre_distance : float
+        Shortest distance E between the axes [m]; must equal r1 + r2 (pitch cylinders touch at P).
+    l_K : float
+        Distance from the pitch point P to the design contact point K0 along the normal n0 [m].
+    addendum1, dedendum1, addendum2, dedendum2 : float
+        Radial addendum / dedendum of pinion and gear [m] (measured from the pitch cylinders).
+    thickness1 : float
+        Pinion normal tooth thickness at the pitch cylinder as a fraction of the normal pitch
+        pi m_n (0.5 = half the pitch).
+    backlash : float
+        Normal backlash [m], taken off the gear tooth (its coast flank).
+    fillet1, fillet2 : float
+        Root fillet radii [m].
+    tip_chamfer1, tip_chamfer2 : float
+        Radial height of the 45-degree tip chamfers [m] (0 = sharp tip edge).
+    bore_radius1 : float
+        Pinion bore radius [m] (the clamped face of the pinion sector).
+    rim_thickness2 : float
+        Gear rim thickness below the root cylinder [m] (its inner face is clamped).
+    face_centre1, face_centre2 : float
+        Axial position of each face mid-plane, measured from the common perpendicular [m].
+    """
+
+    normal_module: float
+    z1: int
+    z2: int
+    face_width1: float
+    face_width2: float
+    pressure_angle: float
+    rho1: float
+    rho2: float
+    shaft_angle: float
+    helix1: float
+    helix2: float
+    centre_distance: float
+    l_K: float
+    addendum1: float
+    dedendum1: float
+    addendum2: float
+    dedendum2: float
+    thickness1: float = 0.5
+    backlash: float = 0.0
+    fillet1: float = 0.0
+    fillet2: float = 0.0
+    tip_chamfer1: float = 0.0
+    tip_chamfer2: float = 0.0
+    bore_radius1: float = 0.0
+    rim_thickness2: float = 0.0
+    face_centre1: float = 0.0
+    face_centre2: float = 0.0
+    name: str = field(default="custom", compare=False)
+
+    def __post_init__(self):
+        mn = self.normal_module
+        _check("normal_module", mn, 1e-4, 0.1, unit=" m")
+        for nm in ("z1", "z2"):
+            v = getattr(self, nm)
+            if not isinstance(v, (int, np.integer)) or v < 3 or v > 500:
+                raise GeometryError(f"{nm} = {v!r} must be an integer in [3, 500]")
+        if self.z2 < self.z1:
+            raise GeometryError(f"z2 = {self.z2} must be >= z1 = {self.z1} (pinion is the smaller member)")
+        _check("face_width1", self.face_width1, 0.5 * mn, 100 * mn, unit=" m")
+        _check("face_width2", self.face_width2, 0.5 * mn, 100 * mn, unit=" m")
+        _check("pressure_angle", self.pressure_angle, math.radians(10), math.radians(40), unit=" rad")
+        _check("rho1", self.rho1, 0.5 * mn, 10 * mn, unit=" m")
+        _check("rho2", self.rho2, self.rho1, 10 * mn, lo_open=True, unit=" m")
+        _check("shaft_angle", self.shaft_angle, 0.0, math.radians(170), unit=" rad")
+        _check("helix1", self.helix1, math.radians(5), math.radians(75), unit=" rad")
+        if self.shaft_angle == 0.0:
+            if abs(self.helix2 + self.helix1) > 1e-12:
+                raise GeometryError(
+                    f"helix2 = {self.helix2!r} rad must equal -helix1 = {-self.helix1!r} rad for parallel axes")
+        else:
+            _check("helix2", self.helix2, math.radians(5), math.radians(75), unit=" rad")
+            if abs(self.helix1 + self.helix2 - self.shaft_angle) > 1e-9:
+                raise GeometryError(
+                    f"shaft_angle = {self.shaft_angle!r} rad must equal helix1 + helix2 = "
+                    f"{self.helix1 + self.helix2!r} rad (crossed helical convention, same hand)")
+        r1, r2 = self.r1, self.r2
+        if abs(self.centre_distance - (r1 + r2)) > 1e-9:
+            raise GeometryError(
+                f"centre_distance = {self.centre_distance!r} m must equal r1 + r2 = {r1 + r2!r} m "
+                "(the pitch cylinders touch at the pitch point P)")
+        _check("l_K", self.l_K, 0.0, 2 * self.rho1, unit=" m")
+        _check("addendum1", self.addendum1, 0.0, 3 * mn + self.rho1, unit=" m")
+        _check("dedendum1", self.dedendum1, 0.0, 3 * mn + self.rho1, unit=" m")
+        _check("addendum2", self.addendum2, -2 * mn, 3 * mn + self.rho1, unit=" m")
+        _check("dedendum2", self.dedendum2, 0.0, 3 * mn + self.rho1, unit=" m")
+        _check("thickness1", self.thickness1, 0.2, 0.8, unit=" (fraction of pi m_n)")
+        _check("backlash", self.backlash, 0.0, 0.3 * mn, unit=" m")
+        _check("fillet1", self.fillet1, 0.0, 0.6 * mn, unit=" m")
+        _check("fillet2", self.fillet2, 0.0, 0.6 * mn, unit=" m")
+        _check("tip_chamfer1", self.tip_chamfer1, 0.0, 0.5 * mn, unit=" m")
+        _check("tip_chamfer2", self.tip_chamfer2, 0.0, 0.5 * mn, unit=" m")
+        if self.bore_radius1 != 0.0:
+            _check("bore_radius1", self.bore_radius1, 0.05 * r1, self.root_radius1 - 1.0 * mn, unit=" m")
+        if self.rim_thickness2 != 0.0:
+            _check("rim_thickness2", self.rim_thickness2, 0.5 * mn, self.root_radius2 - 0.05 * r2, unit=" m")
+        if self.addendum1 + self.dedendum1 <= 0 or self.addendum2 + self.dedendum2 <= 0:
+            raise GeometryError("tooth depth (addendum + dedendum) must be positive for both members")
+        clearance1 = self.dedendum2 - self.addendum1
+        clearance2 = self.dedendum1 - self.addendum2
+        if clearance1 < 0.05 * mn or clearance2 < 0.05 * mn:
+            raise GeometryError(
+                f"tip clearance too small: dedendum2 - addendum1 = {clearance1:.3e} m, dedendum1 - addendum2 = "
+                f"{clearance2:.3e} m; each must be >= 0.05 m_n = {0.05 * mn:.3e} m")
+
+    # ---- derived quantities -------------------------------------------------
+    @property
+    def parallel(self) -> bool:
+        return self.shaft_angle == 0.0
+
+    @property
+    def ratio(self) -> float:
+        """q = z1 / z2 = phi2 / phi1."""
+        return self.z1 / self.z2
+
+    @property
+    def r1(self) -> float:
+        """Pinion pitch radius m_n z1 / (2 cos b1) [m]."""
+        return self.normal_module * self.z1 / (2 * math.cos(self.helix1))
+
+    @property
+    def r2(self) -> float:
+        """Gear pitch radius m_n z2 / (2 cos b2) [m]."""
+        return self.normal_module * self.z2 / (2 * math.cos(self.helix2))
+
+    @property
+    def lead_param1(self) -> float:
+        """Pinion screw parameter p = r1 / tan b1 [m/rad] (axial advance per radian)."""
+        return self.r1 / math.tan(self.helix1)
+
+    @property
+    def tip_radius1(self) -> float:
+        return self.r1 + self.addendum1
+
+    @property
+    def root_radius1(self) -> float:
+        return self.r1 - self.dedendum1
+
+    @property
+    def tip_radius2(self) -> float:
+        return self.r2 + self.addendum2
+
+    @property
+    def root_radius2(self) -> float:
+        return self.r2 - self.dedendum2
+
+    @property
+    def rim_radius2(self) -> float:
+        """Inner (clamped) radius of the gear rim [m]."""
+        return self.root_radius2 - self.rim_thickness2
+
+    @property
+    def normal_pitch(self) -> float:
+        return math.pi * self.normal_module
+
+    @property
+    def angular_pitch1(self) -> float:
+        return 2 * math.pi / self.z1
+
+    @property
+    def angular_pitch2(self) -> float:
+        return 2 * math.pi / self.z2
+
+    @property
+    def lever_arm1_design(self) -> float:
+        """Design value (m_n z1 / 2) cos a_n of the lever arm k . (K x n) [m] (a check, not used by the TCA)."""
+        return 0.5 * self.normal_module * self.z1 * math.cos(self.pressure_angle)
+
+    @property
+    def lever_arm2_design(self) -> float:
+        return 0.5 * self.normal_module * self.z2 * math.cos(self.pressure_angle)
+
+    def with_(self, **kw) -> "GearPairGeometry":
+        """Copy with some fields changed (validated again)."""
+        return replace(self, **kw)
+
+
+def _make(name, mn, z1, z2, b1w, b2w, an_deg, rho1, rho2, S_deg, h1_deg, h2_deg, *,
+          l_K=None, ha1=None, hf1=None, ha2=None, hf2=None, thickness1=0.5,
+          backlash=None, fillet=None, chamfer=None, bore=None, rim=None,
+          face_centre1=0.0, face_centre2=0.0, profile_module=None):
+    """Design with single-arc (JB 929-67-like) proportions scaled by the profile module.
+
+    profile_module m_p = rho1 / 1.5 is the module the profile radii were chosen for
+    (rho1 = 1.5 m_p, rho2 = 1.65 m_p); depths and fillets scale with it, so that the contact
+    height l_K sin(a_n) (= 0.75 m_p for l_K = rho1) sits inside the pinion addendum.
+    """
+    mp = rho1 / 1.5 if profile_module is None else profile_module
+    h1, h2 = math.radians(h1_deg), math.radians(h2_deg)
+    r1 = mn * z1 / (2 * math.cos(h1))
+    r2 = mn * z2 / (2 * math.cos(h2))
+    ha1 = 1.2 * mp if ha1 is None else ha1
+    hf1 = 0.3 * mp if hf1 is None else hf1
+    ha2 = 0.0 if ha2 is None else ha2
+    hf2 = 1.36 * mp if hf2 is None else hf2
+    return GearPairGeometry(
+        normal_module=mn, z1=z1, z2=z2, face_width1=b1w, face_width2=b2w,
+        pressure_angle=math.radians(an_deg), rho1=rho1, rho2=rho2,
+        shaft_angle=math.radians(S_deg), helix1=h1, helix2=h2, centre_distance=r1 + r2,
+        l_K=rho1 if l_K is None else l_K,
+        addendum1=ha1, dedendum1=hf1, addendum2=ha2, dedendum2=hf2, thickness1=thickness1,
+        backlash=0.06 * mp if backlash is None else backlash,
+        fillet1=0.3 * mn if fillet is None else fillet, fillet2=0.3 * mn if fillet is None else fillet,
+        tip_chamfer1=0.15 * mn if chamfer is None else chamfer,
+        tip_chamfer2=0.15 * mn if chamfer is None else chamfer,
+        bore_radius1=(r1 - hf1 - 1.2 * (ha1 + hf1)) if bore is None else bore,
+        rim_thickness2=1.2 * (ha2 + hf2) if rim is None else rim,
+        face_centre1=face_centre1, face_centre2=face_centre2, name=name)
+
+
+def hx2(**overrides) -> GearPairGeometry:
+    """HX2 (default): Table 1 module 4 read as *transverse* (d = m z = 36 / 164 mm).
+
+    S = 100 deg, b1 = b2 = 50 deg, m_n = 4 cos 50 deg = 2.571 mm, r1/r2 = 18/82 mm,
+    E = 100 mm, faces 44.3 / 26.0 mm, a_n = 30 deg, rho1/rho2 = 6.0/6.6 mm.  About 160 deg
+    of engagement (4 pairs) inside the faces, as the paper's 32 x 5 deg positions.
+    """
+    mn = 4.0e-3 * math.cos(math.radians(50))
+    gp = _make("HX2", mn, 9, 41, 44.3e-3, 26.0e-3, 30.0, 6.0e-3, 6.6e-3, 100.0, 50.0, 50.0)
+    return replace(gp, **overrides) if overrides else gp
+
+
+def hx1(**overrides) -> GearPairGeometry:
+    """HX1: normal module 4 mm taken literally; S = 105 deg, b1/b2 = 50/55 deg."""
+    gp = _make("HX1", 4.0e-3, 9, 41, 44.3e-3, 26.0e-3, 30.0, 6.0e-3, 6.6e-3, 105.0, 50.0, 55.0)
+    return replace(gp, **overrides) if overrides else gp
+
+
+def p1(**overrides) -> GearPairGeometry:
+    """P1: parallel axes, m_n = 4 mm, b = +-30 deg, faces 44.3 mm."""
+    gp = _make("P1", 4.0e-3, 9, 41, 44.3e-3, 44.3e-3, 30.0, 6.0e-3, 6.6e-3, 0.0, 30.0, -30.0)
+    return replace(gp, **overrides) if overrides else gp
+
+
+def p4(**overrides) -> GearPairGeometry:
+    """P4: parallel axes, m_n = 4 mm, b = +-40 deg, faces 78.2 mm (about 160 deg of engagement)."""
+    gp = _make("P4", 4.0e-3, 9, 41, 78.2e-3, 78.2e-3, 30.0, 6.0e-3, 6.6e-3, 0.0, 40.0, -40.0)
+    return replace(gp, **overrides) if overrides else gp

@@ -1,0 +1,355 @@
+"""Unloaded tooth contact analysis (TCA) from the two flank surfaces alone.
+
+At each pinion angle phi1 the unknowns (theta1, u1) on the pinion drive flank, (theta2, u2)
+on the gear drive flank and the gear rotation error delta2 (phi2 = phi1 z1/z2 + delta2)
+are found by Newton's method on
+
+    Rz(phi1) r1(theta1, u1) = O2 + B2 Rz(-phi2) r2(theta2, u2)        (3 equations)
+    (n1_f + n2_f) . e_i = 0,  i = 1, 2  (outward normals opposite)     (2 equations)
+
+with e_i two tangents of the pinion flank.  The design formulas are not used: the
+starting guess comes from a coarse table of the u = 0 meshing roots and is perturbed in
+the tests.  delta2 is the transmission error (gear angle, rad).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.special import ellipe, ellipk
+
+from .params import GearPairGeometry, GeometryError
+from .surfaces import (EZ, gear_axis, gear_drive_flank, gear_drive_flank_phi, pinion_drive_flank, rot_z)
+
+E_STEEL = 206e9     # Pa, 45 steel
+NU_STEEL = 0.3
+
+
+# ---------------------------------------------------------------- placement helpers (vectorised)
+def _to_fixed_pinion(phi1, r, n):
+    R = rot_z(phi1)
+    return np.einsum("...ij,...j->...i", R, r), np.einsum("...ij,...j->...i", R, n)
+
+
+def _to_fixed_gear(gp, phi2, r, n):
+    O2, B2 = gear_axis(gp)
+    M = np.einsum("ij,...jk->...ik", B2, rot_z(-phi2))
+    return O2 + np.einsum("...ij,...j->...i", M, r), np.einsum("...ij,...j->...i", M, n)
+
+
+def _residual(gp, phi1, x):
+    th1, u1, th2, u2, d2 = x.T
+    r1, n1, rt1, _ = pinion_drive_flank(gp, th1, u1, derivs=True)
+    X1, N1 = _to_fixed_pinion(phi1, r1, n1)
+    e1 = np.einsum("...ij,...j->...i", rot_z(phi1), rt1)
+    e1 /= np.linalg.norm(e1, axis=-1, keepdims=True)
+    e2 = np.cross(N1, e1)
+    r2, n2 = gear_drive_flank(gp, th2, u2)
+    X2, N2 = _to_fixed_gear(gp, phi1 * gp.ratio + d2, r2, n2)
+    s = np.sum(N1 + N2, axis=-1)
+    dn = N1 + N2
+    res = np.concatenate([(X1 - X2) / gp.rho1,
+                          np.sum(dn * e1, -1)[:, None], np.sum(dn * e2, -1)[:, None]], axis=1)
+    return res
+
+
+@lru_cache(maxsize=32)
+def _contact_table(gp: GearPairGeometry):
+    """Coarse table theta -> phi1 of the u = 0 meshing roots (starting guesses only)."""
+    th = np.linspace(-4.0, 4.0, 801)
+    _, _, phi, _ = gear_drive_flank_phi(gp, th, np.zeros_like(th))
+    ok = np.isfinite(phi)
+    return th[ok], phi[ok]
+
+
+def initial_guess(gp, phi1):
+    """Starting (theta1, u1, theta2, u2, delta2) for the TCA Newton at pinion angles phi1."""
+    th, ph = _contact_table(gp)
+    order = np.argsort(ph)
+    t = np.interp(np.asarray(phi1, float), ph[order], th[order])
+    z = np.zeros_like(t)
+    return np.stack([t, z, t, z, z], -1)
+
+
+def solve_contact(gp, phi1, x0=None, tol=1e-13, maxiter=40, h=1e-7, strict=True):
+    """Newton solution of the TCA equations at pinion angles phi1 (array).
+
+    Returns x (M, 5) = (theta1, u1, theta2, u2, delta2) and the final residual norm (M,).
+    Raises GeometryError if Newton does not converge (strict) or returns NaN there (not strict).
+    """
+    phi1 = np.atleast_1d(np.asarray(phi1, float))
+    x = initial_guess(gp, phi1) if x0 is None else np.array(np.broadcast_to(x0, (phi1.size, 5)), float)
+    for _ in range(maxiter):
+        F = _residual(gp, phi1, x)
+        J = np.empty((phi1.size, 5, 5))
+        for j in range(5):
+            dx = np.zeros(5)
+            dx[j] = h
+            J[:, :, j] = (_residual(gp, phi1, x + dx) - _residual(gp, phi1, x - dx)) / (2 * h)
+        bad = ~np.all(np.isfinite(J), axis=(1, 2)) | ~np.all(np.isfinite(F), axis=1)
+        J[bad] = np.eye(5)
+        F[bad] = 0.0
+        step = np.linalg.solve(J, -F[..., None])[..., 0]
+        step = np.clip(step, -0.2, 0.2)
+        x = x + step
+        x[bad] = np.nan
+        if np.all(np.abs(step[~bad]) < tol):
+            break
+    F = _residual(gp, phi1, x)
+    res = np.linalg.norm(F, axis=1)
+    if not strict:
+        fail = ~np.isfinite(res) | (res > 1e-9)
+        x[fail] = np.nan
+        res[fail] = np.nan
+        return x, res
+    if not np.all(np.isfinite(res)) or np.any(res > 1e-9):
+        raise GeometryError(f"TCA Newton did not converge (max residual {np.nanmax(res):.3e}) at phi1 = "
+                            f"{phi1[np.argmax(np.nan_to_num(res, nan=1e9))]:.6g} rad")
+    return x, res
+
+
+# ---------------------------------------------------------------- curvature
+def _second_derivs(f, th, u, h=2e-4):
+    r0, n0 = f(th, u)
+    rp, _ = f(th + h, u)
+    rm, _ = f(th - h, u)
+    rup, _ = f(th, u + h)
+    rum, _ = f(th, u - h)
+    rpp, _ = f(th + h, u + h)
+    rpm, _ = f(th + h, u - h)
+    rmp, _ = f(th - h, u + h)
+    rmm, _ = f(th - h, u - h)
+    rt = (rp - rm) / (2 * h)
+    ru = (rup - rum) / (2 * h)
+    rtt = (rp - 2 * r0 + rm) / h**2
+    ruu = (rup - 2 * r0 + rum) / h**2
+    rtu = (rpp - rpm - rmp + rmm) / (4 * h * h)
+    return r0, n0, rt, ru, rtt, rtu, ruu
+
+
+def _curvature_tensor(rt, ru, rtt, rtu, ruu, n, e1, e2):
+    """Second fundamental form (normal n) in the orthonormal tangent basis (e1, e2)."""
+    Jm = np.stack([rt, ru], -1)                       # (..., 3, 2)
+    Amat = np.linalg.pinv(Jm) @ np.stack([e1, e2], -1)  # parameter directions of e1, e2
+    L = np.sum(rtt * n, -1)
+    M = np.sum(rtu * n, -1)
+    N = np.sum(ruu * n, -1)
+    II = np.stack([np.stack([L, M], -1), np.stack([M, N], -1)], -2)
+    return np.swapaxes(Amat, -1, -2) @ II @ Amat
+
+
+def relative_curvature(gp, phi1, x):
+    """Relative curvature tensor K_rel (2x2, 1/m) in the tangent basis (e1, e2) at the contact.
+
+    The gap between the flanks near the contact point is g = 1/2 s^T K_rel s for a tangent
+    offset s.  e1 is the unit tangent of the pinion theta-line, e2 = n x e1, n = pinion outward.
+    Returns K_rel (M, 2, 2), e1, e2 (M, 3) in the fixed frame.
+    """
+    phi1 = np.atleast_1d(phi1)
+    th1, u1, th2, u2, d2 = x.T
+    R1 = rot_z(phi1)
+    O2, B2 = gear_axis(gp)
+    M2 = np.einsum("ij,...jk->...ik", B2, rot_z(-(phi1 * gp.ratio + d2)))
+    rot = lambda R, v: np.einsum("...ij,...j->...i", R, v)
+    p = _second_derivs(lambda a, b: pinion_drive_flank(gp, a, b), th1, u1)
+    g = _second_derivs(lambda a, b: gear_drive_flank(gp, a, b), th2, u2)
+    p = [rot(R1, v) for v in p]
+    g = [rot(M2, v) for v in g]
+    n = p[1]
+    e1 = p[2] / np.linalg.norm(p[2], axis=-1, keepdims=True)
+    e2 = np.cross(n, e1)
+    K1 = _curvature_tensor(p[2], p[3], p[4], p[5], p[6], n, e1, e2)
+    K2 = _curvature_tensor(g[2], g[3], g[4], g[5], g[6], n, e1, e2)
+    # heights along n: pinion h1 = 1/2 s K1 s, gear h2 = 1/2 s K2 s; gap = h2 - h1
+    return K2 - K1, e1, e2
+
+
+# ---------------------------------------------------------------- Hertz
+def hertz_ellipse(k_min, k_max, force, E=E_STEEL, nu=NU_STEEL, E2=None, nu2=None):
+    """Hertz elliptical contact for relative principal curvatures k_min <= k_max [1/m].
+
+    A = k_min/2, B = k_max/2 (gap = A x^2 + B y^2).  Returns dict with semi-axes a >= b [m]
+    (a along the k_min direction), peak pressure p0 [Pa], approach delta [m] and E* [Pa]
+    (1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2).  Johnson, Contact Mechanics, eqs. (3.64)-(3.69).
+    """
+    E2 = E if E2 is None else E2
+    nu2 = nu if nu2 is None else nu2
+    Es = 1.0 / ((1 - nu**2) / E + (1 - nu2**2) / E2)
+    A, B = 0.5 * np.asarray(k_min, float), 0.5 * np.asarray(k_max, float)
+    if np.any(A <= 0) or np.any(B < A):
+        raise GeometryError("hertz_ellipse needs 0 < k_min <= k_max")
+    ratio = B / A
+
+    def g(m):
+        K, Ee = ellipk(m), ellipe(m)
+        return (Ee / (1 - m) - K) / (K - Ee)
+
+    out = {k: [] for k in ("a", "b", "p0", "approach", "e2")}
+    for rt, Ai in zip(np.atleast_1d(ratio), np.atleast_1d(A)):
+        if rt - 1 < 1e-12:
+            m = 0.0
+            a = (3 * force / (8 * Es * Ai)) ** (1 / 3)   # circle: R = 1/(2A), a^3 = 3FR/(4E*)
+            b = a
+            K = Ee = math.pi / 2
+        else:
+            m = brentq(lambda mm: g(mm) - rt, 1e-14, 1 - 1e-14, xtol=1e-15)
+            K, Ee = ellipk(m), ellipe(m)
+            a = (3 * force * (K - Ee) / (2 * math.pi * Es * m * Ai)) ** (1 / 3)
+            b = a * math.sqrt(1 - m)
+        p0 = 3 * force / (2 * math.pi * a * b)
+        out["a"].append(a)
+        out["b"].append(b)
+        out["p0"].append(p0)
+        out["approach"].append(p0 * b * K / Es)
+        out["e2"].append(m)
+    res = {k: np.array(v) if np.ndim(ratio) else float(v[0]) for k, v in out.items()}
+    res["E_star"] = Es
+    return res
+
+
+# ---------------------------------------------------------------- results along the path
+@dataclass
+class ContactState:
+    """TCA results at pinion angles phi1 (arrays over the angles; SI)."""
+    phi1: np.ndarray            # (M,) rad
+    params: np.ndarray          # (M, 5) theta1, u1, theta2, u2, delta2
+    point: np.ndarray           # (M, 3) contact point, fixed frame
+    point_pinion: np.ndarray    # (M, 3) pinion frame
+    point_gear: np.ndarray      # (M, 3) gear frame
+    normal: np.ndarray          # (M, 3) common normal, fixed frame (pinion outward)
+    normal_pinion: np.ndarray
+    normal_gear: np.ndarray     # (M, 3) gear *outward* normal in the gear frame
+    lever_arm1: np.ndarray      # (M,) R1 = k . (K x n)
+    lever_arm2: np.ndarray      # (M,) R2 = -k2 . ((K - O2) x n) (gear turns about -k2)
+    transmission_error: np.ndarray   # (M,) delta2, rad (gear angle)
+    residual: np.ndarray
+    normal_misalignment: np.ndarray  # |n1 x n2|
+    curvature: np.ndarray       # (M, 2, 2) relative curvature tensor, 1/m, basis (e1, e2)
+    kappa: np.ndarray           # (M, 2) eigenvalues k_min, k_max, 1/m
+    directions: np.ndarray      # (M, 2, 3) fixed-frame unit directions of k_min, k_max
+    face_coord_pinion: np.ndarray   # (M,) axial coordinate of the contact point on the pinion
+    face_coord_gear: np.ndarray     # (M,) along k2 on the gear
+
+
+def contact_states(gp: GearPairGeometry, phi1, x0=None, strict=True) -> ContactState:
+    """Full TCA at pinion angles phi1 (array, rad); NaN rows where unsolved if not strict."""
+    phi1 = np.atleast_1d(np.asarray(phi1, float))
+    x, res = solve_contact(gp, phi1, x0, strict=strict)
+    th1, u1, th2, u2, d2 = x.T
+    r1, n1 = pinion_drive_flank(gp, th1, u1)
+    r2, n2 = gear_drive_flank(gp, th2, u2)
+    X1, N1 = _to_fixed_pinion(phi1, r1, n1)
+    X2, N2 = _to_fixed_gear(gp, phi1 * gp.ratio + d2, r2, n2)
+    O2, B2 = gear_axis(gp)
+    k2 = B2[:, 2]
+    K = 0.5 * (X1 + X2)
+    Rl1 = np.cross(K, N1) @ EZ
+    Rl2 = -(np.cross(K - O2, N1) @ k2)
+    Krel, e1, e2 = relative_curvature(gp, phi1, x)
+    Ks = 0.5 * (Krel + np.swapaxes(Krel, -1, -2))
+    w, v = np.linalg.eigh(Ks)
+    dirs = np.einsum("mk,mi->mik", v[:, 0, :], e1) + np.einsum("mk,mi->mik", v[:, 1, :], e2)
+    dirs = np.swapaxes(dirs, 1, 2)
+    return ContactState(
+        phi1=phi1, params=x, point=K, point_pinion=r1, point_gear=r2, normal=N1,
+        normal_pinion=n1, normal_gear=n2, lever_arm1=Rl1, lever_arm2=Rl2,
+        transmission_error=d2, residual=res,
+        normal_misalignment=np.linalg.norm(np.cross(N1, N2), axis=-1),
+        curvature=Krel, kappa=w, directions=dirs,
+        face_coord_pinion=r1[:, 2], face_coord_gear=r2[:, 2])
+
+
+def hertz_along_path(cs: ContactState, force, E=E_STEEL, nu=NU_STEEL):
+    """Hertz ellipse (a, b, p0, approach) at each contact state for the normal load force [N]."""
+    return hertz_ellipse(cs.kappa[:, 0], cs.kappa[:, 1], force, E, nu)
+
+
+# ---------------------------------------------------------------- engagement window
+def _face_excess(gp, phi1):
+    """max over both faces of (|axial coordinate - face centre| - half width) [m]; <= 0 inside."""
+    x, _ = solve_contact(gp, np.atleast_1d(phi1), strict=False)
+    cs = _face_coords(gp, x)
+    e1 = np.abs(cs.face_coord_pinion - gp.face_centre1) - 0.5 * gp.face_width1
+    e2 = np.abs(cs.face_coord_gear - gp.face_centre2) - 0.5 * gp.face_width2
+    return np.where(np.isfinite(e1 + e2), np.maximum(e1, e2), np.inf)
+
+
+class _FC:
+    pass
+
+
+def _face_coords(gp, x):
+    r1, _ = pinion_drive_flank(gp, x[:, 0], x[:, 1])
+    r2, _ = gear_drive_flank(gp, x[:, 2], x[:, 3])
+    fc = _FC()
+    fc.face_coord_pinion, fc.face_coord_gear = r1[:, 2], r2[:, 2]
+    return fc
+
+
+@lru_cache(maxsize=32)
+def engagement_window(gp: GearPairGeometry, n_scan=181):
+    """(phi_in, phi_out) [rad]: pinion angles of meshing-in and meshing-out.
+
+    The contact point lies inside both faces for phi_in <= phi1 <= phi_out (pinion turning
+    in +phi1).  Found by scanning the TCA over +-pi and refining both ends with Brent's method.
+    Raises GeometryError if the contact never lies inside both faces.
+    """
+    _, ph = _contact_table(gp)
+    phis = np.linspace(max(ph.min(), -math.pi), min(ph.max(), math.pi), n_scan)
+    ex = _face_excess(gp, phis)
+    inside = ex <= 0
+    if not inside.any():
+        raise GeometryError("no contact inside both faces: the contact path misses the face widths")
+    idx = np.where(inside)[0]
+    i0, i1 = idx[0], idx[-1]
+    if np.any(~inside[i0:i1 + 1]):
+        raise GeometryError("the contact leaves the faces and comes back: window not simply connected")
+    if i0 == 0 or i1 == n_scan - 1:
+        raise GeometryError("engagement window wider than +-180 deg: faces too wide for this model")
+    f = lambda p: float(_face_excess(gp, p)[0])
+    a = brentq(f, phis[i0 - 1], phis[i0], xtol=1e-13)
+    b = brentq(f, phis[i1], phis[i1 + 1], xtol=1e-13)
+    return a, b
+
+
+def engagement_angle(gp):
+    a, b = engagement_window(gp)
+    return b - a
+
+
+def contact_ratio(gp):
+    """Engagement angle / angular pitch 2 pi / z1."""
+    return engagement_angle(gp) / gp.angular_pitch1
+
+
+def pairs_in_contact(gp, phi1):
+    """Number of tooth pairs whose contact lies inside the faces at pinion angle(s) phi1."""
+    a, b = engagement_window(gp)
+    tau = gp.angular_pitch1
+    phi1 = np.atleast_1d(np.asarray(phi1, float))
+    # pair k is at phi1 + k tau (tooth k behind/ahead of the reference tooth)
+    k = np.arange(-gp.z1 - 2, gp.z1 + 3)
+    ph = phi1[:, None] + k[None, :] * tau
+    return np.sum((ph >= a) & (ph <= b), axis=1)
+
+
+def fe_positions(gp, n=32):
+    """The n pinion angles [rad] at which the FE stage solves the single-pair stiffness.
+
+    Cell-centred, equally spaced over the engagement window: phi_i = phi_in + (i + 1/2) W / n,
+    i = 0..n-1, W = phi_out - phi_in.  For HX2 (W = 160 deg) these are the paper's 5 deg steps
+    (2.5, 7.5, ..., 157.5 deg after meshing-in); the endpoints, where the contact ellipse is cut
+    by the face edge, are avoided.
+    """
+    a, b = engagement_window(gp)
+    i = np.arange(n)
+    return a + (i + 0.5) * (b - a) / n
+
+
+def path(gp, n=65):
+    """Contact states at n equally spaced angles over the closed engagement window."""
+    a, b = engagement_window(gp)
+    return contact_states(gp, np.linspace(a, b, n))
