@@ -14,7 +14,7 @@ b = 0.12 mm, e in micrometres at mesh frequency).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from . import model as mdl
 
@@ -63,6 +63,15 @@ class Reading:
     description: str
 
 
+def _settings(overrides, **defaults) -> mdl.SimulationSettings:
+    """SimulationSettings from the reading's defaults with the caller's overrides applied first, so
+    that validation sees the final combination (e.g. a shorter run with its own RMS window)."""
+    unknown = set(overrides) - set(mdl.SimulationSettings.__dataclass_fields__)
+    if unknown:
+        raise ValueError(f"unknown simulation settings {sorted(unknown)}")
+    return mdl.SimulationSettings(**{**defaults, **overrides})
+
+
 def paper_model(**overrides) -> mdl.GearPairModel:
     """The paper's gear pair (misprints corrected) with T2 = T1 R2/R1 and c = 0.79 N s/m."""
     values = dict(
@@ -83,31 +92,29 @@ def paper_model(**overrides) -> mdl.GearPairModel:
 
 def as_printed(duration_s: float = 1.0, **settings_overrides) -> Reading:
     """Reading (a): the equations and values exactly as printed (misprints corrected)."""
-    settings = mdl.SimulationSettings(
-        step_s=PAPER_STEP_S, duration_s=duration_s, start=mdl.START_REST, force_definition=mdl.FORCE_PHYSICAL,
-        rms_window_s=(0.5 * duration_s, duration_s))
-    return Reading(AS_PRINTED, paper_model(), replace(settings, **settings_overrides),
+    settings = _settings(settings_overrides, step_s=PAPER_STEP_S, duration_s=duration_s, start=mdl.START_REST,
+                         force_definition=mdl.FORCE_PHYSICAL, rms_window_s=(0.5 * duration_s, duration_s))
+    return Reading(AS_PRINTED, paper_model(), settings,
                    "printed values: c = 0.79 N s/m, T2 = T1 R2/R1, F = k f(x) + c x', start from rest")
 
 
 def physical(damping_ratio: float = 0.05, duration_s: float = 0.2, **settings_overrides) -> Reading:
     """Reading (b): damping ratio 0.05, static-equilibrium start, F = k f(x) + c x', steady RMS."""
-    settings = mdl.SimulationSettings(
-        step_s=PAPER_STEP_S, duration_s=duration_s, start=mdl.START_STATIC_EQUILIBRIUM,
-        force_definition=mdl.FORCE_PHYSICAL, rms_window_s=(0.5 * duration_s, duration_s))
-    return Reading(PHYSICAL, paper_model(damping_ratio=damping_ratio), replace(settings, **settings_overrides),
+    settings = _settings(settings_overrides, step_s=PAPER_STEP_S, duration_s=duration_s,
+                         start=mdl.START_STATIC_EQUILIBRIUM, force_definition=mdl.FORCE_PHYSICAL,
+                         rms_window_s=(0.5 * duration_s, duration_s))
+    return Reading(PHYSICAL, paper_model(damping_ratio=damping_ratio), settings,
                    f"damping ratio {damping_ratio}, T2 = T1 R2/R1, F = k f(x) + c x', static-equilibrium start")
 
 
 def paper_reporting(damping_ratio: float = PAPER_REPORTING_DAMPING_RATIO, duration_s: float = 0.0275,
                     **settings_overrides) -> Reading:
     """Reading (c): the NOTES.md hypothesis that reproduces the paper's reported numbers."""
-    settings = mdl.SimulationSettings(
-        step_s=PAPER_STEP_S, duration_s=duration_s, start=mdl.START_REST,
-        force_definition=mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT, rms_window_s=PAPER_RMS_WINDOW_S)
+    settings = _settings(settings_overrides, step_s=PAPER_STEP_S, duration_s=duration_s, start=mdl.START_REST,
+                         force_definition=mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT, rms_window_s=PAPER_RMS_WINDOW_S)
     return Reading(PAPER_REPORTING,
                    paper_model(damping_ratio=damping_ratio, torque_gear_N_m=-PAPER_T1_N_M),
-                   replace(settings, **settings_overrides),
+                   settings,
                    f"reported force k(t) x(t), damping ratio {damping_ratio}, T2 = -100 N m "
                    "(mean load m_e (R1 T1/I1 - R2 T1/I2)), start from rest, RMS over 0..0.0275 s")
 
