@@ -6,8 +6,9 @@ Equation of motion along the line of action, x = relative normal displacement (m
 
 with m_e = 1 / (R1^2/I1 + R2^2/I2), f the backlash dead zone of half-width b, k(t) a Fourier
 series in the mesh phase w t (w = pi n1 z1 / 30 rad/s, n1 in r/min) and
-e(t) = E sin(w_e t + gamma) the static transmission error (w_e = w, or w / z1 for a
-once-per-pinion-revolution error).
+e(t) = E sin(w_e t + gamma) + sum_j (c_j cos(j w t) + d_j sin(j w t)) the static transmission
+error: a manufacturing term (w_e = w, or w / z1 for a once-per-pinion-revolution error) plus optional
+mesh-periodic harmonics, e.g. the Fourier series of the loaded tooth deformation delta(t).
 
 Everything here is a plain function of SI floats / numpy arrays; the two frozen dataclasses only
 group the numbers.
@@ -62,6 +63,10 @@ class GearPairModel:
         Mesh damping coefficient c (N s/m). Exactly one of this and ``damping_ratio`` is set.
     damping_ratio : float or None
         Damping ratio zeta (-), c = 2 zeta sqrt(a_0 m_e).
+    ste_harmonics_cos_m, ste_harmonics_sin_m : tuple of float
+        c_1 .. c_M and d_1 .. d_M (m): extra mesh-periodic transmission error
+        sum_j c_j cos(j w t) + d_j sin(j w t) (a constant part does not enter the motion, so there
+        is no c_0). Empty by default.
     """
 
     inertia_pinion_kg_m2: float
@@ -80,10 +85,12 @@ class GearPairModel:
     damping_ratio: float | None = None
     ste_phase_rad: float = 0.0
     ste_frequency: str = STE_MESH
+    ste_harmonics_cos_m: tuple = ()
+    ste_harmonics_sin_m: tuple = ()
 
     def __post_init__(self):
-        object.__setattr__(self, "stiffness_cos_N_per_m", tuple(float(a) for a in self.stiffness_cos_N_per_m))
-        object.__setattr__(self, "stiffness_sin_N_per_m", tuple(float(b) for b in self.stiffness_sin_N_per_m))
+        for name in ("stiffness_cos_N_per_m", "stiffness_sin_N_per_m", "ste_harmonics_cos_m", "ste_harmonics_sin_m"):
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
         validate_model(self)
 
 
@@ -168,6 +175,12 @@ def validate_model(model: GearPairModel) -> None:
     if model.ste_frequency not in (STE_MESH, STE_PINION_REVOLUTION):
         raise ValueError(f"ste_frequency must be {STE_MESH!r} or {STE_PINION_REVOLUTION!r}, "
                          f"got {model.ste_frequency!r}")
+    hc, hs = model.ste_harmonics_cos_m, model.ste_harmonics_sin_m
+    if len(hc) != len(hs):
+        raise ValueError(f"ste_harmonics_cos_m and ste_harmonics_sin_m hold c_1..c_M and d_1..d_M: got {len(hc)} "
+                         f"and {len(hs)} coefficients")
+    if not all(math.isfinite(v) for v in hc + hs):
+        raise ValueError("ste_harmonics_cos_m / ste_harmonics_sin_m must be finite (m)")
     c, z = model.damping_N_s_per_m, model.damping_ratio
     if (c is None) == (z is None):
         raise ValueError("give exactly one of damping_N_s_per_m (N s/m) and damping_ratio (-)")
@@ -350,15 +363,34 @@ def model_stiffness(model: GearPairModel, t_s):
                                   mesh_angular_frequency_rad_s(model))
 
 
+def _ste_harmonics(model: GearPairModel, t_s, derivative_order):
+    """The mesh-periodic harmonics of e(t) (p = 0) or their second time derivative (p = 2), in m or m/s^2:
+    sum_j s_p (j w)^p (c_j cos(j w t) + d_j sin(j w t)), s_0 = 1, s_2 = -1."""
+    w = mesh_angular_frequency_rad_s(model)
+    t = np.asarray(t_s, dtype=float)
+    out = np.zeros_like(t)
+    sign = 1.0 if derivative_order == 0 else -1.0
+    for j, (cj, dj) in enumerate(zip(model.ste_harmonics_cos_m, model.ste_harmonics_sin_m), start=1):
+        scale = sign * (j * w) ** derivative_order
+        out = out + scale * (cj * np.cos(j * w * t) + dj * np.sin(j * w * t))
+    return out
+
+
 def model_ste_m(model: GearPairModel, t_s):
-    """e(t) of a model (m)."""
-    return transmission_error_m(t_s, model.ste_amplitude_m, ste_angular_frequency_rad_s(model), model.ste_phase_rad)
+    """e(t) of a model (m): manufacturing sinusoid plus the mesh-periodic harmonics."""
+    e = transmission_error_m(t_s, model.ste_amplitude_m, ste_angular_frequency_rad_s(model), model.ste_phase_rad)
+    if model.ste_harmonics_cos_m:
+        e = e + _ste_harmonics(model, t_s, 0)
+    return e if np.ndim(e) else float(e)
 
 
 def model_ste_acceleration_m_s2(model: GearPairModel, t_s):
     """e''(t) of a model (m/s^2)."""
-    return transmission_error_acceleration_m_s2(t_s, model.ste_amplitude_m, ste_angular_frequency_rad_s(model),
-                                                model.ste_phase_rad)
+    acc = transmission_error_acceleration_m_s2(t_s, model.ste_amplitude_m, ste_angular_frequency_rad_s(model),
+                                               model.ste_phase_rad)
+    if model.ste_harmonics_cos_m:
+        acc = acc + _ste_harmonics(model, t_s, 2)
+    return acc if np.ndim(acc) else float(acc)
 
 
 def acceleration_m_s2(t_s, x_m, v_m_s, model: GearPairModel):
@@ -377,7 +409,8 @@ def with_fixed_damping_coefficient(model: GearPairModel) -> GearPairModel:
 
 
 def scaled_model(model: GearPairModel, stiffness=1.0, ste=1.0, backlash=1.0) -> GearPairModel:
-    """Scale every Fourier coefficient of k(t), the amplitude of e(t) and b by the given factors (-).
+    """Scale every Fourier coefficient of k(t), the whole e(t) (amplitude and harmonics) and b by the
+    given factors (-).
 
     The damping is kept as given: a damping ratio stays a ratio (c then follows sqrt(k)); call
     :func:`with_fixed_damping_coefficient` first to keep c in N s/m fixed.
@@ -389,4 +422,6 @@ def scaled_model(model: GearPairModel, stiffness=1.0, ste=1.0, backlash=1.0) -> 
                    stiffness_cos_N_per_m=tuple(stiffness * a for a in model.stiffness_cos_N_per_m),
                    stiffness_sin_N_per_m=tuple(stiffness * b for b in model.stiffness_sin_N_per_m),
                    ste_amplitude_m=ste * model.ste_amplitude_m,
+                   ste_harmonics_cos_m=tuple(ste * v for v in model.ste_harmonics_cos_m),
+                   ste_harmonics_sin_m=tuple(ste * v for v in model.ste_harmonics_sin_m),
                    half_backlash_m=backlash * model.half_backlash_m)

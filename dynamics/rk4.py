@@ -48,9 +48,13 @@ def _region(x, b):
 
 
 @njit(cache=True, inline="always")
-def _stiffness(c1, s1, a, bs):
-    """k from cos(w t), sin(w t) by the harmonic recurrence."""
+def _harmonics(c1, s1, a, bs, qa, qb, use_q):
+    """k and the harmonic part of -e'' from cos(w t), sin(w t) by the harmonic recurrence.
+
+    a: a_0..a_L, bs: b_1..b_L (N/m); qa, qb: (j w)^2 c_j, (j w)^2 d_j for j = 1..L (m/s^2).
+    """
     k = a[0]
+    qx = 0.0
     cj = 1.0
     sj = 0.0
     for j in range(1, a.shape[0]):
@@ -58,7 +62,9 @@ def _stiffness(c1, s1, a, bs):
         sj = sj * c1 + cj * s1
         cj = cn
         k += a[j] * cj + bs[j - 1] * sj
-    return k
+        if use_q:
+            qx += qa[j - 1] * cj + qb[j - 1] * sj
+    return k, qx
 
 
 @njit(cache=True, inline="always")
@@ -86,29 +92,29 @@ def _rk4(x, v, h, k0, q0, kh, qh, k1, q1, inv_me, c, b):
 
 
 @njit(cache=True, inline="always")
-def _kq_at(t, a, bs, w, q_mean, ste_acc, w_e, gamma):
+def _kq_at(t, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma):
     """k(t) and q(t) = F0/m_e - e''(t) by direct trigonometry (used off the grid)."""
-    k = _stiffness(math.cos(w * t), math.sin(w * t), a, bs)
-    q = q_mean + ste_acc * math.sin(w_e * t + gamma)
+    k, qx = _harmonics(math.cos(w * t), math.sin(w * t), a, bs, qa, qb, use_q)
+    q = q_mean + ste_acc * math.sin(w_e * t + gamma) + qx
     return k, q
 
 
 @njit(cache=True)
-def _rk4_direct(t, x, v, h, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b):
-    k0, q0 = _kq_at(t, a, bs, w, q_mean, ste_acc, w_e, gamma)
-    kh, qh = _kq_at(t + 0.5 * h, a, bs, w, q_mean, ste_acc, w_e, gamma)
-    k1, q1 = _kq_at(t + h, a, bs, w, q_mean, ste_acc, w_e, gamma)
+def _rk4_direct(t, x, v, h, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b):
+    k0, q0 = _kq_at(t, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma)
+    kh, qh = _kq_at(t + 0.5 * h, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma)
+    k1, q1 = _kq_at(t + h, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma)
     return _rk4(x, v, h, k0, q0, kh, qh, k1, q1, inv_me, c, b)
 
 
 @njit(cache=True)
-def _split_step(t, x, v, h, region, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b):
+def _split_step(t, x, v, h, region, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b):
     """Advance by h, splitting at every crossing of x = +-b. Returns x, v, new region, n_crossings."""
     remaining = h
     tc = t
     n_cross = 0
     for _ in range(8):
-        xe, ve = _rk4_direct(tc, x, v, remaining, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
+        xe, ve = _rk4_direct(tc, x, v, remaining, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
         re = _region(xe, b)
         if re == region:
             return xe, ve, region, n_cross
@@ -130,7 +136,7 @@ def _split_step(t, x, v, h, region, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_m
             s = (s_lo * g_hi - s_hi * g_lo) / (g_hi - g_lo)
             if not (s_lo < s < s_hi):
                 s = 0.5 * (s_lo + s_hi)
-            xs, vs = _rk4_direct(tc, x, v, s, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
+            xs, vs = _rk4_direct(tc, x, v, s, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
             g = xs - xb
             if abs(g) <= tol_x or (s_hi - s_lo) <= 1e-15 * h:
                 break
@@ -151,32 +157,57 @@ def _split_step(t, x, v, h, region, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_m
         n_cross += 1
         if remaining <= 1e-15 * h:
             return x, v, region, n_cross
-    xe, ve = _rk4_direct(tc, x, v, remaining, a, bs, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
+    xe, ve = _rk4_direct(tc, x, v, remaining, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma, inv_me, c, b)
     return xe, ve, _region(xe, b), n_cross
 
 
+@njit(cache=True, inline="always")
+def _flush(row, cnt, sx, sx2, sv2, sF, sF2, skf, skf2, Fmax, Fmin, xmax, xmin, n_loss, n_imp, n_back):
+    row[W_COUNT] = cnt
+    row[W_SX] = sx
+    row[W_SX2] = sx2
+    row[W_SV2] = sv2
+    row[W_SF] = sF
+    row[W_SF2] = sF2
+    row[W_SKF] = skf
+    row[W_SKF2] = skf2
+    row[W_FMAX] = Fmax
+    row[W_FMIN] = Fmin
+    row[W_XMAX] = xmax
+    row[W_XMIN] = xmin
+    row[W_LOSS] = n_loss
+    row[W_IMPACTS] = n_imp
+    row[W_BACK] = n_back
+
+
 @njit(cache=True)
-def integrate_kernel(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, w, ste_amp, w_e, gamma, b,
-                     force_kx, split, decimate, win_first, win_last, poincare_period,
-                     hist, wins, poinc):
+def integrate_kernel(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, qa, qb, use_q, w, ste_amp, w_e, gamma, b,
+                     force_kx, split, decimate, seg_start, poincare_period,
+                     hist, segs, poinc):
     """Integrate n_steps RK4 steps of size h from t = 0, state (x0, v0).
 
-    Fills ``hist`` (rows every ``decimate`` steps: t, x, x', F, k f(x)), ``wins`` (running sums per
-    window, columns W_*) and ``poinc`` (t, x, x' at t = p * poincare_period by cubic Hermite
-    interpolation). Step n (t_n = n h) enters window i if win_first[i] <= n <= win_last[i].
+    a (a_0..a_L), bs (b_1..b_L): stiffness Fourier coefficients (N/m); qa, qb (length L): the
+    mesh-periodic part of -e''(t), (j w)^2 c_j and (j w)^2 d_j (m/s^2), used if use_q.
+
+    Fills ``hist`` (rows every ``decimate`` steps: t, x, x', F, k f(x)), ``segs`` (running sums per
+    segment, columns W_*) and ``poinc`` (t, x, x' at t = p * poincare_period by cubic Hermite
+    interpolation). Segment s holds the steps seg_start[s] <= n < seg_start[s + 1]
+    (seg_start[0] = 0, seg_start[-1] = n_steps + 1); the sums of a window are those of its
+    segments (:func:`combine_segments`). The running sums of the current segment are kept in
+    registers and flushed when it ends.
     Returns (x, v, number of stored history rows, number of Poincare points,
     number of backlash crossings located).
     """
     inv_me = 1.0 / m_e
     q_mean = F_mean * inv_me
     ste_acc = ste_amp * w_e * w_e          # -e'' = E w_e^2 sin(w_e t + gamma)
-    n_win = win_first.shape[0]
-    for i in range(n_win):
-        wins[i, :] = 0.0
-        wins[i, W_FMAX] = -np.inf
-        wins[i, W_FMIN] = np.inf
-        wins[i, W_XMAX] = -np.inf
-        wins[i, W_XMIN] = np.inf
+    segs[:, :] = 0.0
+    seg = 0
+    seg_end = seg_start[1]
+    cnt = sx = sx2 = sv2 = sF = sF2 = skf = skf2 = 0.0
+    n_loss = n_back = n_imp = 0.0
+    Fmax = xmax = -np.inf
+    Fmin = xmin = np.inf
     # rotations per half and full step
     ch, sh = math.cos(0.5 * w * h), math.sin(0.5 * w * h)
     cf, sf = math.cos(w * h), math.sin(w * h)
@@ -196,13 +227,16 @@ def integrate_kernel(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, w, ste_amp, w_e,
     # phasors at t = 0
     c1, s1 = 1.0, 0.0
     ce, se = 1.0, 0.0
-    k_now = _stiffness(c1, s1, a, bs)
+    k_now, qx_now = _harmonics(c1, s1, a, bs, qa, qb, use_q)
+    resync = 0
     for n in range(n_steps + 1):
         t = n * h
-        if n % _RESYNC == 0:
+        if resync == 0:
+            resync = _RESYNC
             c1, s1 = math.cos(w * t), math.sin(w * t)
             ce, se = math.cos(w_e * t), math.sin(w_e * t)
-            k_now = _stiffness(c1, s1, a, bs)
+            k_now, qx_now = _harmonics(c1, s1, a, bs, qa, qb, use_q)
+        resync -= 1
         # ---- record the state at t_n
         kf = k_now * _dead_zone(x, b)
         if force_kx:
@@ -210,31 +244,32 @@ def integrate_kernel(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, w, ste_amp, w_e,
         else:
             F = kf + c * v
         rg = _region(x, b)
-        for i in range(n_win):
-            if win_first[i] <= n <= win_last[i]:
-                wr = wins[i]
-                wr[W_COUNT] += 1.0
-                wr[W_SX] += x
-                wr[W_SX2] += x * x
-                wr[W_SV2] += v * v
-                wr[W_SF] += F
-                wr[W_SF2] += F * F
-                wr[W_SKF] += kf
-                wr[W_SKF2] += kf * kf
-                if F > wr[W_FMAX]:
-                    wr[W_FMAX] = F
-                if F < wr[W_FMIN]:
-                    wr[W_FMIN] = F
-                if x > wr[W_XMAX]:
-                    wr[W_XMAX] = x
-                if x < wr[W_XMIN]:
-                    wr[W_XMIN] = x
-                if rg == 0:
-                    wr[W_LOSS] += 1.0
-                elif rg < 0:
-                    wr[W_BACK] += 1.0
-                if rg != 0 and region == 0 and n > 0:
-                    wr[W_IMPACTS] += 1.0
+        if n == seg_end:
+            _flush(segs[seg], cnt, sx, sx2, sv2, sF, sF2, skf, skf2, Fmax, Fmin, xmax, xmin, n_loss, n_imp, n_back)
+            seg += 1
+            seg_end = seg_start[seg + 1]
+            cnt = sx = sx2 = sv2 = sF = sF2 = skf = skf2 = 0.0
+            n_loss = n_back = n_imp = 0.0
+            Fmax = xmax = -np.inf
+            Fmin = xmin = np.inf
+        cnt += 1.0
+        sx += x
+        sx2 += x * x
+        sv2 += v * v
+        sF += F
+        sF2 += F * F
+        skf += kf
+        skf2 += kf * kf
+        Fmax = max(Fmax, F)
+        Fmin = min(Fmin, F)
+        xmax = max(xmax, x)
+        xmin = min(xmin, x)
+        if rg == 0:
+            n_loss += 1.0
+        elif rg < 0:
+            n_back += 1.0
+        if rg != 0 and region == 0 and n > 0:
+            n_imp += 1.0
         region = rg
         if dec_count == 0 and n_hist < max_hist:
             hist[n_hist, H_T] = t
@@ -247,26 +282,27 @@ def integrate_kernel(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, w, ste_amp, w_e,
         if dec_count == decimate:
             dec_count = 0
         if n == n_steps:
+            _flush(segs[seg], cnt, sx, sx2, sv2, sF, sF2, skf, skf2, Fmax, Fmin, xmax, xmin, n_loss, n_imp, n_back)
             break
         # ---- one step
         k0 = k_now
-        q0 = q_mean + ste_acc * (se * cg + ce * sg)
+        q0 = q_mean + ste_acc * (se * cg + ce * sg) + qx_now
         c2 = c1 * ch - s1 * sh
         s2 = s1 * ch + c1 * sh
         ce2 = ce * ceh - se * seh
         se2 = se * ceh + ce * seh
-        kh = _stiffness(c2, s2, a, bs)
-        qh = q_mean + ste_acc * (se2 * cg + ce2 * sg)
+        kh, qxh = _harmonics(c2, s2, a, bs, qa, qb, use_q)
+        qh = q_mean + ste_acc * (se2 * cg + ce2 * sg) + qxh
         c3 = c1 * cf - s1 * sf
         s3 = s1 * cf + c1 * sf
         ce3 = ce * cef - se * sef
         se3 = se * cef + ce * sef
-        k1 = _stiffness(c3, s3, a, bs)
-        q1 = q_mean + ste_acc * (se3 * cg + ce3 * sg)
+        k1, qx1 = _harmonics(c3, s3, a, bs, qa, qb, use_q)
+        q1 = q_mean + ste_acc * (se3 * cg + ce3 * sg) + qx1
         xo, vo = x, v
         xn, vn = _rk4(x, v, h, k0, q0, kh, qh, k1, q1, inv_me, c, b)
         if split and _region(xn, b) != region:
-            xn, vn, _r, nc = _split_step(t, x, v, h, region, a, bs, w, q_mean, ste_acc, w_e, gamma,
+            xn, vn, _r, nc = _split_step(t, x, v, h, region, a, bs, qa, qb, use_q, w, q_mean, ste_acc, w_e, gamma,
                                          inv_me, c, b)
             n_cross_total += nc
         # ---- Poincare points inside (t, t + h]
@@ -287,6 +323,7 @@ def integrate_kernel(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, w, ste_amp, w_e,
         x, v = xn, vn
         c1, s1, ce, se = c3, s3, ce3, se3
         k_now = k1
+        qx_now = qx1
     return x, v, n_hist, n_poinc, n_cross_total
 
 
@@ -296,6 +333,43 @@ def initial_state(model, settings):
     if settings.start == mdl.START_REST:
         return 0.0, 0.0
     return mdl.static_equilibrium_m(model, 0.0), 0.0
+
+
+def kernel_coefficients(model):
+    """Stiffness and e''-harmonic coefficients padded to one common order L for the kernel.
+
+    Returns a (a_0..a_L), bs (b_1..b_L) in N/m and qa, qb (length L) = (j w)^2 c_j, (j w)^2 d_j in m/s^2.
+    """
+    nk = len(model.stiffness_sin_N_per_m)
+    ne = len(model.ste_harmonics_cos_m)
+    L = max(nk, ne)
+    a = np.zeros(L + 1)
+    bs = np.zeros(L)
+    qa = np.zeros(L)
+    qb = np.zeros(L)
+    a[:nk + 1] = model.stiffness_cos_N_per_m
+    bs[:nk] = model.stiffness_sin_N_per_m
+    w = mdl.mesh_angular_frequency_rad_s(model)
+    j = np.arange(1, ne + 1)
+    qa[:ne] = (j * w) ** 2 * np.asarray(model.ste_harmonics_cos_m, dtype=float)
+    qb[:ne] = (j * w) ** 2 * np.asarray(model.ste_harmonics_sin_m, dtype=float)
+    return a, bs, qa, qb
+
+
+def combine_segments(segs, seg_start, first, last):
+    """Running sums of the window of steps first..last from the per-segment sums (additive columns
+    added, extrema combined); the window must be a union of whole segments."""
+    sel = (seg_start[:-1] >= first) & (seg_start[1:] - 1 <= last)
+    covered = int(np.sum(seg_start[1:][sel] - seg_start[:-1][sel]))
+    if covered != last - first + 1:
+        raise ValueError(f"window of steps {first}..{last} is not a union of segments")
+    part = segs[sel]
+    out = part.sum(axis=0)
+    out[W_FMAX] = part[:, W_FMAX].max()
+    out[W_XMAX] = part[:, W_XMAX].max()
+    out[W_FMIN] = part[:, W_FMIN].min()
+    out[W_XMIN] = part[:, W_XMIN].min()
+    return out
 
 
 def window_statistics(sums):
@@ -354,30 +428,28 @@ def simulate(model, settings, windows=((0.0, None),), poincare=True, n_steps=Non
         mdl.validate_window((w0, w1), t_end, h)
         first.append(int(math.ceil(float(w0) / h - 1e-9)))
         last.append(int(math.floor(w1 / h + 1e-9)))
-    win_first = np.array(first, dtype=np.int64)
-    win_last = np.array(last, dtype=np.int64)
+    seg_start = np.array(sorted({0, n_steps + 1} | set(first) | {l + 1 for l in last}), dtype=np.int64)
     if settings.history_interval_s is None:
         decimate = max(1, int(round(1e-5 / h)))
     else:
         decimate = max(1, int(round(settings.history_interval_s / h)))
     hist = np.empty((n_steps // decimate + 1, 5))
-    wins = np.zeros((len(first), N_WINDOW_COLUMNS))
+    segs = np.zeros((seg_start.size - 1, N_WINDOW_COLUMNS))
     T_mesh = 1.0 / mdl.mesh_frequency_Hz(model)
     n_p = int(t_end / T_mesh) + 2 if poincare else 0
     poinc = np.zeros((n_p, 3))
     x0, v0 = initial_state(model, settings)
-    a = np.array(model.stiffness_cos_N_per_m, dtype=float)
-    bs = np.array(model.stiffness_sin_N_per_m, dtype=float)
+    a, bs, qa, qb = kernel_coefficients(model)
     xf, vf, nh, npn, ncross = integrate_kernel(
         x0, v0, h, n_steps, mdl.equivalent_mass_kg(model), mdl.damping_N_s_per_m(model), mdl.mean_load_N(model),
-        a, bs, mdl.mesh_angular_frequency_rad_s(model), model.ste_amplitude_m,
+        a, bs, qa, qb, bool(model.ste_harmonics_cos_m), mdl.mesh_angular_frequency_rad_s(model), model.ste_amplitude_m,
         mdl.ste_angular_frequency_rad_s(model), model.ste_phase_rad, model.half_backlash_m,
         settings.force_definition == mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT, bool(settings.split_at_backlash),
-        decimate, win_first, win_last, T_mesh if poincare else 0.0, hist, wins, poinc)
+        decimate, seg_start, T_mesh if poincare else 0.0, hist, segs, poinc)
     hist = hist[:nh]
     stats = []
     for i, (w0, w1) in enumerate(windows):
-        s = window_statistics(wins[i])
+        s = window_statistics(combine_segments(segs, seg_start, first[i], last[i]))
         s["t_start_s"] = float(w0)
         s["t_end_s"] = t_end if w1 is None else float(w1)
         s["impacts_per_mesh_period"] = s["impacts"] / ((s["t_end_s"] - s["t_start_s"]) / T_mesh)
