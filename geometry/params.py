@@ -228,10 +228,25 @@ class GearPairGeometry:
         return replace(self, **kw)
 
 
+def design_point_face_coordinates(mn, z1, z2, a_n, S, b1, b2, l_K):
+    """Axial coordinates (pinion along z, gear along k2) of the design contact point K0 [m].
+
+    K0 = P + l_K n0 with P = (r1, 0, 0), n0 = sin(a_n) e_r + cos(a_n) (0, cos b1, -sin b1)
+    (docs/geometry.md).  ASSUMED face placement (the paper gives none): both face mid-planes
+    pass through K0, i.e. the design contact point is at mid-face on both members.
+    """
+    r1 = mn * z1 / (2 * math.cos(b1))
+    r2 = mn * z2 / (2 * math.cos(b2))
+    K0 = np.array([r1 + l_K * math.sin(a_n), l_K * math.cos(a_n) * math.cos(b1),
+                   -l_K * math.cos(a_n) * math.sin(b1)])
+    k2 = np.array([0.0, math.sin(S), math.cos(S)])
+    return float(K0[2]), float((K0 - np.array([r1 + r2, 0.0, 0.0])) @ k2)
+
+
 def _make(name, mn, z1, z2, b1w, b2w, an_deg, rho1, rho2, S_deg, h1_deg, h2_deg, *,
           l_K=None, ha1=None, hf1=None, ha2=None, hf2=None, thickness1=0.5,
           backlash=None, fillet=None, chamfer=None, bore=None, rim=None,
-          face_centre1=0.0, face_centre2=0.0, profile_module=None):
+          face_centre1=None, face_centre2=None, profile_module=None):
     """Design with single-arc (JB 929-67-like) proportions scaled by the profile module.
 
     profile_module m_p = rho1 / 1.5 is the module the profile radii were chosen for
@@ -242,6 +257,11 @@ def _make(name, mn, z1, z2, b1w, b2w, an_deg, rho1, rho2, S_deg, h1_deg, h2_deg,
     h1, h2 = math.radians(h1_deg), math.radians(h2_deg)
     r1 = mn * z1 / (2 * math.cos(h1))
     r2 = mn * z2 / (2 * math.cos(h2))
+    if face_centre1 is None or face_centre2 is None:
+        fc1, fc2 = design_point_face_coordinates(mn, z1, z2, math.radians(an_deg), math.radians(S_deg), h1, h2,
+                                                 rho1 if l_K is None else l_K)
+        face_centre1 = fc1 if face_centre1 is None else face_centre1
+        face_centre2 = fc2 if face_centre2 is None else face_centre2
     ha1 = 1.2 * mp if ha1 is None else ha1
     hf1 = 0.3 * mp if hf1 is None else hf1
     ha2 = 0.0 if ha2 is None else ha2

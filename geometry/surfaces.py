@@ -213,28 +213,92 @@ def _wrap(x):
     return (x + np.pi) % (2 * np.pi) - np.pi
 
 
-def meshing_angle(gp, r, N, phi_ref):
+def meshing_angle(gp, r, N, phi_ref, branch=1.0):
     """Root phi1 of the meshing equation on the working branch, and df/dphi1 there.
 
     f(phi1) = A + R cos(phi1 - beta) has two roots per turn with opposite slopes; the
-    working branch is the one with df/dphi1 > 0 (the slope at the design point K0), which
-    makes the root a continuous function of (theta, u) -- the continuation from the contact
-    curve.  The 2 pi ambiguity is resolved by taking the root nearest phi_ref.
+    working branch is the one whose slope df/dphi1 has the sign ``branch`` (the sign of the
+    slope at the design point, see :func:`branch_sign`), which makes the root a continuous
+    function of (theta, u) -- the continuation from the contact curve.  The 2 pi ambiguity is
+    resolved by taking the root nearest phi_ref.
     NaN where the equation has no solution (|A| > sqrt(B^2 + C^2)).
     """
     A, B, C = meshing_coefficients(gp, r, N)
     R = np.hypot(B, C)
     ratio = -A / R
     ok = np.abs(ratio) <= 1.0
-    phi = np.arctan2(C, B) - np.arccos(np.clip(ratio, -1, 1))
+    phi = np.arctan2(C, B) - np.sign(branch) * np.arccos(np.clip(ratio, -1, 1))
     phi = phi_ref + _wrap(phi - phi_ref)
     dfdphi = -B * np.sin(phi) + C * np.cos(phi)
     phi = np.where(ok, phi, np.nan)
     return phi, dfdphi
 
 
+@lru_cache(maxsize=128)
+def branch_sign(gp: GearPairGeometry, coast=False):
+    """Sign of df/dphi1 on the working branch of the meshing equation.
+
+    Of the two roots per turn at the design parameters (theta, u) = (0, 0), the working one
+    puts the generating point nearest the pitch point P (inside the mesh zone); the other one
+    lies on the far side of the pinion.  Its slope sign selects the branch everywhere else.
+    """
+    gen = _coast_generating if coast else generating_surface
+    r, N = gen(gp, np.zeros(1), np.zeros(1))
+    A, B, C = meshing_coefficients(gp, r, N)
+    R = np.hypot(B, C)
+    if not abs(A[0] / R[0]) <= 1.0:
+        raise GeometryError("the meshing equation has no root at the design contact point "
+                            "(envelope without a solution): check shaft_angle, helix angles and l_K")
+    best = None
+    for sgn in (1.0, -1.0):
+        phi = np.arctan2(C, B) - sgn * np.arccos(np.clip(-A / R, -1, 1))
+        X = np.einsum("...ij,...j->...i", rot_z(phi), r)
+        dist = float(np.linalg.norm(X[0] - np.array([gp.r1, 0.0, 0.0])))
+        if best is None or dist < best[0]:
+            best = (dist, sgn)
+    return best[1]
+
+
 def _polar(r):
     return np.arctan2(r[..., 1], r[..., 0])
+
+
+CONTACT_THETA_MAX = 2 * math.pi   # |theta| range of the contact-root continuation [rad]
+
+
+@lru_cache(maxsize=64)
+def contact_root_table(gp: GearPairGeometry, coast=False, step=0.01):
+    """Meshing root phi1(theta) on the contact curve u = 0, continued from the design point.
+
+    Starting from theta = 0 (phi1 = 0 at K0) the root of the working branch is followed in
+    small steps of theta in both directions, each step taking the root nearest the previous one,
+    so that the 2 pi ambiguity of the closed-form root never makes the function jump.  The
+    continuation stops where the root disappears (NaN) or |theta| > CONTACT_THETA_MAX.
+
+    Returns
+    -------
+    theta, phi1 : ndarray
+        Increasing theta [rad] and the continuous root phi1(theta) [rad].
+    """
+    gen = _coast_generating if coast else generating_surface
+    d = design_point(gp)
+
+    def walk(direction):
+        ths = np.arange(0.0, CONTACT_THETA_MAX + step / 2, step) * direction
+        r0, N0 = gen(gp, ths, np.zeros_like(ths))
+        A, B, C = meshing_coefficients(gp, r0, N0)
+        R = np.hypot(B, C)
+        ok = np.abs(A / R) <= 1.0
+        base = np.arctan2(C, B) - branch_sign(gp, coast) * np.arccos(np.clip(-A / R, -1, 1))
+        # continuous unwrapping: successive roots differ by << pi for a small step
+        ph = np.unwrap(base)
+        ph = ph - ph[0] + _wrap(ph[0])   # the root at theta = 0 lies within +-pi
+        n_ok = np.argmin(ok) if not ok.all() else len(ths)
+        return ths[:n_ok], ph[:n_ok]
+
+    tp, pp = walk(1.0)
+    tm, pm = walk(-1.0)
+    return np.concatenate([tm[::-1], tp[1:]]), np.concatenate([pm[::-1], pp[1:]])
 
 
 def _envelope(gp, theta, u, coast=False):
@@ -247,11 +311,12 @@ def _envelope(gp, theta, u, coast=False):
     gen = _coast_generating if coast else generating_surface
     rg, Ng = gen(gp, theta, u)
     r0, N0 = gen(gp, theta, np.zeros_like(u))
-    d = design_point(gp)
-    ref0 = _wrap(d["psiK"] - _polar(r0))
-    phi0, _ = meshing_angle(gp, r0, N0, ref0)
+    th_tab, phi_tab = contact_root_table(gp, coast)
+    ref0 = np.interp(theta, th_tab, phi_tab, left=np.nan, right=np.nan)
+    sgn = branch_sign(gp, coast)
+    phi0, _ = meshing_angle(gp, r0, N0, ref0, sgn)
     ref = phi0 + _wrap(_polar(r0) - _polar(rg))
-    phi1, dfd = meshing_angle(gp, rg, Ng, ref)
+    phi1, dfd = meshing_angle(gp, rg, Ng, ref, sgn)
     O2, B2 = gear_axis(gp)
     Rp = rot_z(phi1)
     Xf = np.einsum("...ij,...j->...i", Rp, rg)

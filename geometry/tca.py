@@ -22,7 +22,8 @@ from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
 from .params import GearPairGeometry, GeometryError
-from .surfaces import (EZ, gear_axis, gear_drive_flank, gear_drive_flank_phi, pinion_drive_flank, rot_z)
+from .surfaces import (EZ, contact_root_table, gear_axis, gear_drive_flank, gear_drive_flank_phi,
+                       pinion_drive_flank, rot_z)
 
 E_STEEL = 206e9     # Pa, 45 steel
 NU_STEEL = 0.3
@@ -56,20 +57,20 @@ def _residual(gp, phi1, x):
     return res
 
 
-@lru_cache(maxsize=32)
 def _contact_table(gp: GearPairGeometry):
-    """Coarse table theta -> phi1 of the u = 0 meshing roots (starting guesses only)."""
-    th = np.linspace(-4.0, 4.0, 801)
-    _, _, phi, _ = gear_drive_flank_phi(gp, th, np.zeros_like(th))
-    ok = np.isfinite(phi)
-    return th[ok], phi[ok]
+    """Table theta -> phi1 of the u = 0 meshing roots (starting guesses only).
+
+    The continuous root of :func:`geometry.surfaces.contact_root_table` (continued from the
+    design point, so that the table never jumps by 2 pi).
+    """
+    return contact_root_table(gp)
 
 
 def initial_guess(gp, phi1):
     """Starting (theta1, u1, theta2, u2, delta2) for the TCA Newton at pinion angles phi1."""
     th, ph = _contact_table(gp)
     order = np.argsort(ph)
-    t = np.interp(np.asarray(phi1, float), ph[order], th[order])
+    t = np.interp(np.asarray(phi1, float), ph[order], th[order], left=np.nan, right=np.nan)
     z = np.zeros_like(t)
     return np.stack([t, z, t, z, z], -1)
 
@@ -268,12 +269,15 @@ def hertz_along_path(cs: ContactState, force, E=E_STEEL, nu=NU_STEEL):
 
 
 # ---------------------------------------------------------------- engagement window
-def _face_excess(gp, phi1):
-    """max over both faces of (|axial coordinate - face centre| - half width) [m]; <= 0 inside."""
-    x, _ = solve_contact(gp, np.atleast_1d(phi1), strict=False)
-    cs = _face_coords(gp, x)
-    e1 = np.abs(cs.face_coord_pinion - gp.face_centre1) - 0.5 * gp.face_width1
-    e2 = np.abs(cs.face_coord_gear - gp.face_centre2) - 0.5 * gp.face_width2
+def _face_excess(gp, phi1, x0=None):
+    """max over both faces of (|axial coordinate - face centre| - half width) [m]; <= 0 inside.
+
+    +inf where the TCA has no solution.
+    """
+    x, _ = solve_contact(gp, np.atleast_1d(phi1), x0=x0, strict=False)
+    fc = _face_coords(gp, x)
+    e1 = np.abs(fc.face_coord_pinion - gp.face_centre1) - 0.5 * gp.face_width1
+    e2 = np.abs(fc.face_coord_gear - gp.face_centre2) - 0.5 * gp.face_width2
     return np.where(np.isfinite(e1 + e2), np.maximum(e1, e2), np.inf)
 
 
@@ -289,26 +293,48 @@ def _face_coords(gp, x):
     return fc
 
 
-@lru_cache(maxsize=32)
+def face_coordinates(gp, phi1):
+    """Axial face coordinates [m] of the contact point: (pinion along z, gear along k2), each
+    measured from that member's face mid-plane (inside the face for |c| <= face width / 2)."""
+    x, _ = solve_contact(gp, np.atleast_1d(np.asarray(phi1, float)), strict=False)
+    fc = _face_coords(gp, x)
+    return fc.face_coord_pinion - gp.face_centre1, fc.face_coord_gear - gp.face_centre2
+
+
+@lru_cache(maxsize=64)
 def engagement_window(gp: GearPairGeometry, n_scan=181):
     """(phi_in, phi_out) [rad]: pinion angles of meshing-in and meshing-out.
 
     The contact point lies inside both faces for phi_in <= phi1 <= phi_out (pinion turning
-    in +phi1).  Found by scanning the TCA over +-pi and refining both ends with Brent's method.
-    Raises GeometryError if the contact never lies inside both faces.
+    in +phi1).  Found by scanning the TCA over the pinion angles of the continuous contact-root
+    table (at most +-pi) and refining both ends with Brent's method (|error| < 1e-12 rad).
+
+    Raises
+    ------
+    GeometryError
+        If the contact never lies inside both faces, leaves them and comes back, or the window
+        is wider than the scanned range.
     """
     _, ph = _contact_table(gp)
-    phis = np.linspace(max(ph.min(), -math.pi), min(ph.max(), math.pi), n_scan)
+    lo, hi = max(ph.min(), -math.pi), min(ph.max(), math.pi)
+    phis = np.linspace(lo, hi, n_scan)
     ex = _face_excess(gp, phis)
     inside = ex <= 0
     if not inside.any():
-        raise GeometryError("no contact inside both faces: the contact path misses the face widths")
+        raise GeometryError(
+            "no contact inside both faces: the contact path misses the face widths "
+            f"(face_width1 = {gp.face_width1:.4g} m, face_width2 = {gp.face_width2:.4g} m, "
+            f"face centres {gp.face_centre1:.4g} / {gp.face_centre2:.4g} m); "
+            f"the smallest excess over the faces is {np.min(ex):.3g} m, it must be <= 0")
     idx = np.where(inside)[0]
     i0, i1 = idx[0], idx[-1]
     if np.any(~inside[i0:i1 + 1]):
-        raise GeometryError("the contact leaves the faces and comes back: window not simply connected")
+        raise GeometryError("the contact leaves the faces and comes back: engagement window not simply "
+                            "connected (check face_centre1/face_centre2 and the face widths)")
     if i0 == 0 or i1 == n_scan - 1:
-        raise GeometryError("engagement window wider than +-180 deg: faces too wide for this model")
+        raise GeometryError(
+            f"engagement window wider than the scanned range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg: "
+            "faces too wide for this model (reduce face_width1/face_width2)")
     f = lambda p: float(_face_excess(gp, p)[0])
     a = brentq(f, phis[i0 - 1], phis[i0], xtol=1e-13)
     b = brentq(f, phis[i1], phis[i1 + 1], xtol=1e-13)
@@ -316,6 +342,7 @@ def engagement_window(gp: GearPairGeometry, n_scan=181):
 
 
 def engagement_angle(gp):
+    """Pinion rotation [rad] from meshing-in to meshing-out (contact inside both faces)."""
     a, b = engagement_window(gp)
     return b - a
 
@@ -336,20 +363,96 @@ def pairs_in_contact(gp, phi1):
     return np.sum((ph >= a) & (ph <= b), axis=1)
 
 
-def fe_positions(gp, n=32):
+def fe_positions(gp, n=32, engagement=None):
     """The n pinion angles [rad] at which the FE stage solves the single-pair stiffness.
 
-    Cell-centred, equally spaced over the engagement window: phi_i = phi_in + (i + 1/2) W / n,
-    i = 0..n-1, W = phi_out - phi_in.  For HX2 (W = 160 deg) these are the paper's 5 deg steps
-    (2.5, 7.5, ..., 157.5 deg after meshing-in); the endpoints, where the contact ellipse is cut
-    by the face edge, are avoided.
+    Equally spaced from meshing-in to meshing-out, ends included:
+    phi_i = phi_c - W/2 + i W/(n - 1), i = 0..n-1, with phi_c the centre of the TCA window and
+    W = ``engagement`` [rad] (default: the TCA window phi_out - phi_in).  With W larger than
+    the TCA window the end positions lie slightly outside the faces (the contact ellipse is
+    then cut by the face edge; the FE stage sees a partial contact there).
     """
+    if n < 2:
+        raise GeometryError(f"n = {n} FE positions: at least 2 are needed (meshing-in and meshing-out)")
     a, b = engagement_window(gp)
-    i = np.arange(n)
-    return a + (i + 0.5) * (b - a) / n
+    W = (b - a) if engagement is None or engagement == 0 else float(engagement)
+    c = 0.5 * (a + b)
+    return c - 0.5 * W + np.arange(n) * W / (n - 1)
 
 
 def path(gp, n=65):
     """Contact states at n equally spaced angles over the closed engagement window."""
     a, b = engagement_window(gp)
     return contact_states(gp, np.linspace(a, b, n))
+
+
+# ---------------------------------------------------------------- checks along the path
+def meshing_slope(gp, phi1):
+    """|df/dphi1| [m] of the meshing equation on the contact curve at pinion angles phi1.
+
+    f = N . v12 / w; a root that stays away from df/dphi1 = 0 is a regular, continuous branch.
+    """
+    th, ph = _contact_table(gp)
+    order = np.argsort(ph)
+    t = np.interp(np.atleast_1d(np.asarray(phi1, float)), ph[order], th[order])
+    _, _, _, dfd = gear_drive_flank_phi(gp, t, np.zeros_like(t))
+    return np.abs(dfd)
+
+
+def _gap_residual(gp, X1, N1, d2phi, y):
+    th2, u2, g = y.T
+    r2, _ = gear_drive_flank(gp, th2, u2)
+    X2, _ = _to_fixed_gear(gp, d2phi, r2, np.zeros_like(r2))
+    return (X1 + g[:, None] * N1 - X2) / gp.rho1
+
+
+def flank_gap(gp, phi1, s1, u_off, x=None, tol=1e-14, maxiter=50, h=1e-7):
+    """Gap [m] between the flanks along the pinion normal near the contact at pinion angle phi1.
+
+    The pinion flank point at arc length s1 [m] along the pinion theta-line from the contact point
+    (theta1 + s1/|r_theta|) and profile offset u_off [rad] (u1 + u_off) is pushed along its
+    outward normal until it meets the gear drive flank (placed at phi2 = q phi1 + delta2).
+    Returns the signed distance g (> 0: clearance, < 0: interference), NaN where unsolved.
+    """
+    phi1 = float(phi1)
+    if x is None:
+        x, _ = solve_contact(gp, np.array([phi1]))
+    x = np.asarray(x, float).reshape(5)
+    s1, u_off = np.broadcast_arrays(np.asarray(s1, float), np.asarray(u_off, float))
+    shape = s1.shape
+    s1, u_off = s1.ravel(), u_off.ravel()
+    _, _, rt, _ = pinion_drive_flank(gp, x[0], x[1], derivs=True)
+    th1 = x[0] + s1 / np.linalg.norm(rt)
+    u1 = x[1] + u_off
+    r1, n1 = pinion_drive_flank(gp, th1, u1)
+    X1, N1 = _to_fixed_pinion(np.full(th1.shape, phi1), r1, n1)
+    phi2 = phi1 * gp.ratio + x[4]
+    # start: the gear point with the same surface parameters shifted along the path
+    y = np.stack([th1, u1, np.zeros_like(th1)], -1)
+    for _ in range(maxiter):
+        F = _gap_residual(gp, X1, N1, phi2, y)
+        J = np.empty((len(y), 3, 3))
+        for j in range(3):
+            dy = np.zeros(3)
+            dy[j] = h
+            J[:, :, j] = (_gap_residual(gp, X1, N1, phi2, y + dy) - _gap_residual(gp, X1, N1, phi2, y - dy)) / (2 * h)
+        bad = ~np.all(np.isfinite(J), axis=(1, 2)) | ~np.all(np.isfinite(F), axis=1)
+        J[bad] = np.eye(3)
+        F[bad] = 0.0
+        step = np.linalg.solve(J, -F[..., None])[..., 0]
+        step = np.clip(step, -0.1, 0.1)
+        y = y + step
+        y[bad] = np.nan
+        if np.all(np.abs(step[~bad]) < tol):
+            break
+    res = np.linalg.norm(_gap_residual(gp, X1, N1, phi2, y), axis=1)
+    g = np.where(res < 1e-9, y[:, 2], np.nan)
+    return g.reshape(shape)
+
+
+def nominal_force(gp, torque_pinion, lever_arm=None):
+    """Normal tooth force F = T1 / R1 [N] for pinion torque T1 [N m], R1 = k . (K x n) [m]."""
+    if lever_arm is None:
+        a, b = engagement_window(gp)
+        lever_arm = float(contact_states(gp, np.array([0.5 * (a + b)])).lever_arm1[0])
+    return float(torque_pinion) / abs(float(lever_arm))
