@@ -132,3 +132,17 @@ def test_bad_settings():
         mdl.SimulationSettings(start="running")
     with pytest.raises(ValueError, match="unknown reading"):
         R.reading("as-remembered")
+
+
+def test_ste_harmonics_hand_values():
+    m = R.paper_model(ste_amplitude_m=0.0, ste_harmonics_cos_m=(1e-6, 0.0), ste_harmonics_sin_m=(0.0, 2e-6))
+    w = mdl.mesh_angular_frequency_rad_s(m)
+    # w t = pi/4: cos(wt) = sqrt(2)/2, sin(2 w t) = 1
+    t = (math.pi / 4) / w
+    assert mdl.model_ste_m(m, t) == pytest.approx(1e-6 * math.sqrt(0.5) + 2e-6, rel=1e-13)
+    assert mdl.model_ste_acceleration_m_s2(m, t) == pytest.approx(
+        -(w ** 2) * 1e-6 * math.sqrt(0.5) - (2 * w) ** 2 * 2e-6, rel=1e-13)
+    s = mdl.scaled_model(m, ste=0.5)
+    assert s.ste_harmonics_sin_m == pytest.approx((0.0, 1e-6))
+    with pytest.raises(ValueError, match="ste_harmonics"):
+        R.paper_model(ste_harmonics_cos_m=(1e-6,), ste_harmonics_sin_m=())

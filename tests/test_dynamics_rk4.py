@@ -148,3 +148,20 @@ def test_event_splitting_restores_fourth_order_through_the_kink():
     order_split = math.log2(errs[True][0] / errs[True][1])
     assert order_split > 3.5, errs
     assert errs[True][1] < 0.1 * errs[False][1], errs
+
+
+def test_ste_harmonics_and_pinion_revolution_error_against_solve_ivp():
+    """Mesh-periodic e(t) harmonics (loaded deformation) and a once-per-revolution error with phase,
+    in contact and rattling (from rest): numba recurrence against numpy cos/sin in DOP853."""
+    r = R.as_printed(duration_s=0.006)
+    model = replace(r.model, damping_N_s_per_m=None, damping_ratio=0.03, ste_frequency=mdl.STE_PINION_REVOLUTION,
+                    ste_phase_rad=0.7, ste_harmonics_cos_m=(0.4e-6, -0.2e-6, 0.1e-6, 0.05e-6),
+                    ste_harmonics_sin_m=(0.3e-6, 0.1e-6, -0.05e-6, 0.02e-6))   # order 4 > stiffness order 3
+    h = 1e-6
+    s = replace(r.settings, step_s=h, split_at_backlash=True, history_interval_s=h)
+    out = rk4.simulate(model, s, windows=[(0.0, None)], poincare=False)
+    t_grid = out["history"]["t_s"]
+    x_ref, crossings = _solve_ivp_reference(model, 0.0, 0.0, t_grid)
+    assert crossings >= 2
+    assert out["windows"][0]["x_rms_m"] == pytest.approx(np.sqrt(np.mean(x_ref ** 2)), rel=1e-6)
+    assert np.max(np.abs(out["history"]["x_m"] - x_ref)) < 1e-8 * np.max(np.abs(x_ref))
