@@ -1,0 +1,134 @@
+"""Feasibility of a pair: pointed teeth, undercut, contact outside the faces, no envelope.
+
+Each check raises :class:`geometry.params.GeometryError` with a message naming the quantity,
+its value and the allowed range.  :func:`check_feasible` runs them all (the TCA window last).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .params import GearPairGeometry, GeometryError
+from .surfaces import (_flank_angle_at_radius, contact_root_table, gear_drive_flank, generating_surface,
+                       meshing_angle, pinion_centre_angle)
+
+MIN_TIP_THICKNESS = 0.25      # x m_n (single-arc practice, geometry-model.md)
+MAX_MISSING_ENVELOPE = 0.25   # fraction of the gear working flank where the envelope may be trimmed
+
+
+def pinion_normal_thickness(gp: GearPairGeometry, radius):
+    """Normal tooth thickness [m] of the pinion at a radius [m].
+
+    Transverse arc thickness s_t = 2 r |g_d(r) - g_c| (g_d: polar angle of the drive flank in the
+    plane z = 0, g_c: tooth centre line), turned into the normal section with the helix angle at
+    that radius, tan b_r = r / p:  s_n = s_t cos(b_r).  Zero or negative: the flanks have crossed.
+    """
+    gd = _flank_angle_at_radius(gp, radius, gp.rho1)
+    half = gd - pinion_centre_angle(gp)
+    s_t = 2.0 * radius * half
+    return s_t * math.cos(math.atan(radius / gp.lead_param1))
+
+
+def check_pointed(gp: GearPairGeometry):
+    """Pinion tip thickness (at the tip cylinder, before the chamfer) >= 0.25 m_n."""
+    try:
+        s = pinion_normal_thickness(gp, gp.tip_radius1)
+    except GeometryError:
+        s = -np.inf
+    lim = MIN_TIP_THICKNESS * gp.normal_module
+    if not s >= lim:
+        hmax = max_addendum1(gp)
+        raise GeometryError(
+            f"pointed pinion teeth: normal tip thickness = {s * 1e3:.3f} mm, must be >= 0.25 m_n = "
+            f"{lim * 1e3:.3f} mm; addendum1 = {gp.addendum1 * 1e3:.3f} mm must be in "
+            f"[{gp.l_K * math.sin(gp.pressure_angle) * 1e3:.3f}, {hmax * 1e3:.3f}] mm "
+            "(above the contact height l_K sin(a_n), below the pointed-tooth limit)")
+    return s
+
+
+def max_addendum1(gp: GearPairGeometry):
+    """Largest pinion addendum [m] whose tip thickness is still 0.25 m_n (bisection on the radius)."""
+    lim = MIN_TIP_THICKNESS * gp.normal_module
+    f = lambda h: pinion_normal_thickness(gp, gp.r1 + h) - lim
+    lo, hi = 0.0, gp.addendum1
+    if f(lo) < 0:
+        return 0.0
+    if f(hi) >= 0:
+        return hi
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) >= 0 else (lo, mid)
+    return lo
+
+
+def _active_u(gp, n=41):
+    """Profile parameters u of the generating surface inside the gear's working depth.
+
+    ASSUMED band: pinion-frame radius of the generating point between r1 - addendum2 (gear tip)
+    and r1 + dedendum2 - fillet2 (start of the gear root fillet), measured on theta = 0.
+    """
+    u = np.linspace(-1.2, 1.0, 881)
+    r, _ = generating_surface(gp, np.zeros_like(u), u)
+    rad = np.hypot(r[:, 0], r[:, 1])
+    ok = (rad >= gp.r1 - gp.addendum2) & (rad <= gp.r1 + gp.dedendum2 - gp.fillet2)
+    if not ok.any():
+        raise GeometryError("the gear working depth (addendum2 + dedendum2 - fillet2) contains no flank")
+    return np.linspace(u[ok].min(), u[ok].max(), n)
+
+
+def check_envelope(gp: GearPairGeometry, theta_range=None, n_theta=61):
+    """The gear flank exists (meshing root) and is regular (no undercut) on the working area.
+
+    Undercut test: the envelope's own tangents r2_theta x r2_u must keep the orientation of the
+    mapped generating normal; a sign change (or a vanishing cross product) is a fold of the
+    enveloped surface -- the cutter (here the pinion-like generating surface) undercuts the gear.
+    """
+    if theta_range is None:
+        th_tab, _ = contact_root_table(gp)
+        theta_range = (th_tab.min(), th_tab.max())
+    th = np.linspace(theta_range[0], theta_range[1], n_theta)
+    u = _active_u(gp)
+    T, U = np.meshgrid(th, u, indexing="ij")
+    r2, n2 = gear_drive_flank(gp, T, U)
+    fin = np.all(np.isfinite(r2), axis=-1)
+    missing = 1.0 - fin.mean()
+    _, n0 = gear_drive_flank(gp, th, np.zeros_like(th))
+    if not np.all(np.isfinite(n0)) or missing > MAX_MISSING_ENVELOPE:
+        raise GeometryError(
+            f"envelope without a solution: the meshing equation has no root on {missing * 100:.1f} % of the "
+            f"gear working flank (theta in [{th[0]:.3f}, {th[-1]:.3f}] rad; allowed: none on the contact curve "
+            f"and at most {MAX_MISSING_ENVELOPE * 100:.0f} % of the flank, trimmed near the gear tip); "
+            "check shaft_angle, helix1/helix2 and l_K")
+    h = 1e-6
+    rtp, _ = gear_drive_flank(gp, T + h, U)
+    rtm, _ = gear_drive_flank(gp, T - h, U)
+    rup, _ = gear_drive_flank(gp, T, U + h)
+    rum, _ = gear_drive_flank(gp, T, U - h)
+    cr = np.cross((rtp - rtm) / (2 * h), (rup - rum) / (2 * h))
+    s = np.sum(cr * n2, -1) / (np.linalg.norm(cr, axis=-1) + 1e-300)
+    s = s[fin & np.isfinite(s)]
+    ref = np.sign(np.median(s))
+    worst = float(np.min(ref * s))
+    if not worst > 0.2:
+        raise GeometryError(
+            f"undercut of the gear flank: the enveloped surface folds (min cos(normal, r_theta x r_u) = {worst:.3f}, "
+            "must stay > 0.2); reduce dedendum2/addendum1 or change the helix angles")
+    return {"min_cos": worst, "missing_fraction": float(missing)}
+
+
+def check_contact_in_faces(gp: GearPairGeometry):
+    """The TCA finds a simply connected engagement window inside both faces (GeometryError if not)."""
+    from .tca import engagement_window
+    return engagement_window(gp)
+
+
+def check_feasible(gp: GearPairGeometry):
+    """Run every feasibility check; returns a dict of the checked values (SI)."""
+    out = {"tip_thickness1_m": check_pointed(gp)}
+    window = check_contact_in_faces(gp)
+    out["engagement_rad"] = window
+    from .tca import initial_guess
+    th = initial_guess(gp, np.array(window))[:, 0]
+    out["envelope"] = check_envelope(gp, (float(np.min(th)), float(np.max(th))))
+    return out
