@@ -15,6 +15,7 @@ from .surfaces import (_flank_angle_at_radius, contact_root_table, gear_drive_fl
 
 MIN_TIP_THICKNESS = 0.25      # x m_n (single-arc practice, geometry-model.md)
 MAX_MISSING_ENVELOPE = 0.25   # fraction of the gear working flank where the envelope may be trimmed
+CONTACT_BAND_U = 0.05         # rad of profile either side of the contact curve that must be regular
 
 
 def pinion_normal_thickness(gp: GearPairGeometry, radius):
@@ -107,14 +108,19 @@ def check_envelope(gp: GearPairGeometry, theta_range=None, n_theta=61):
     rum, _ = gear_drive_flank(gp, T, U - h)
     cr = np.cross((rtp - rtm) / (2 * h), (rup - rum) / (2 * h))
     s = np.sum(cr * n2, -1) / (np.linalg.norm(cr, axis=-1) + 1e-300)
-    s = s[fin & np.isfinite(s)]
-    ref = np.sign(np.median(s))
-    worst = float(np.min(ref * s))
-    if not worst > 0.2:
+    ok = fin & np.isfinite(s)
+    ref = np.sign(np.median(s[ok]))
+    folded = ok & (ref * s <= 0.2)
+    near = np.abs(U) <= CONTACT_BAND_U
+    bad_near = (folded | ~fin) & near
+    trimmed = float(np.mean(folded | ~fin))
+    if bad_near.any() or trimmed > MAX_MISSING_ENVELOPE:
         raise GeometryError(
-            f"undercut of the gear flank: the enveloped surface folds (min cos(normal, r_theta x r_u) = {worst:.3f}, "
-            "must stay > 0.2); reduce dedendum2/addendum1 or change the helix angles")
-    return {"min_cos": worst, "missing_fraction": float(missing)}
+            f"undercut of the gear flank: the enveloped surface folds or has no root on {trimmed * 100:.1f} % of "
+            f"the working flank, {np.mean(bad_near) * 100:.1f} % within |u| <= {CONTACT_BAND_U} rad of the contact "
+            f"curve (allowed: none there, at most {MAX_MISSING_ENVELOPE * 100:.0f} % in all); reduce "
+            "dedendum2/addendum1 or change the helix angles")
+    return {"trimmed_fraction": trimmed, "min_cos_near_contact": float(np.min(ref * s[ok & near]))}
 
 
 def check_contact_in_faces(gp: GearPairGeometry):
