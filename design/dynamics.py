@@ -13,7 +13,7 @@ SECTION = Section("dynamics", "Torsional two-body model along the line of action
     Field("damping_N_s_per_m", "damping_N_s_per_m", float, "Mesh damping c_m (paper prints 0.79 N s/m).", "N_s_per_m", 0.0, 1e9, default=0.79),
     Field("initial_state", "initial_state", str, "'rest': x = x' = 0 (paper); 'static-equilibrium': x = b + F0/k(0).",
           choices=("rest", "static-equilibrium"), default="static-equilibrium"),
-    Field("time_step_s", "time_step_s", float, "RK4 step (paper: 1e-6 s).", "s", 0.0, 1e-3, low_open=True),
+    Field("time_step_s", "time_step_s", float, "RK4 step (paper: 1e-6 s); at most a tenth of the natural period 2 pi sqrt(m_e/a_0) (3.9e-5 s for the paper pair), checked before any work.", "s", 0.0, 1e-3, low_open=True),
     Field("duration_s", "duration_s", float, "Simulated time.", "s", 0.0, 100.0, low_open=True, default=0.3),
     Field("steady_state_start_s", "steady_state_start_s", float, "Start of the steady-state RMS window.", "s", 0.0, 100.0, default=0.1),
     Field("split_at_backlash", "split_at_backlash", bool, "Split RK4 steps at x = +-b crossings (event location).", default=False),

@@ -166,7 +166,7 @@ def _figures(result, name, outdir):
     t, x, v, F = h["t_s"], h["x_m"], h["v_m_per_s"], h["F_N"]
     T_mesh = 1.0 / o["mesh_frequency_Hz"]
     w0, w1 = o["rms_window_t_start_s"], o["rms_window_t_end_s"]
-    zoom = (max(w0, w1 - 10 * T_mesh), w1)
+    zoom = (w1 - min(10 * T_mesh, 0.5 * (w1 - w0)), w1)   # last 10 mesh periods, at most half the window
     startup_end = w0 if w0 > 0 else None
     flabel = "k x" if o["force_definition"] == mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT else "F"
     b = result["half_backlash_m"][name]

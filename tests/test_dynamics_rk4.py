@@ -165,3 +165,23 @@ def test_ste_harmonics_and_pinion_revolution_error_against_solve_ivp():
     assert crossings >= 2
     assert out["windows"][0]["x_rms_m"] == pytest.approx(np.sqrt(np.mean(x_ref ** 2)), rel=1e-6)
     assert np.max(np.abs(out["history"]["x_m"] - x_ref)) < 1e-8 * np.max(np.abs(x_ref))
+
+
+def test_high_order_stiffness_against_solve_ivp():
+    """k(t) of order 7 (as an FE fit may give), in contact from static equilibrium, heavy ripple."""
+    r = R.physical(duration_s=0.004)
+    a = (1.09e9, -9.36e7, -5.23e7, -3.92e7, 2.0e7, -1.5e7, 1.0e7, 0.8e7)
+    bs = (-1.79e7, -1.77e6, -8.73e6, 1.2e7, 0.9e7, -0.6e7, 0.4e7)
+    model = replace(r.model, stiffness_cos_N_per_m=a, stiffness_sin_N_per_m=bs)
+    h = 1e-6
+    out = rk4.simulate(model, replace(r.settings, step_s=h, history_interval_s=h), windows=[(0.0, None)],
+                       poincare=False)
+    t_grid = out["history"]["t_s"]
+    x0 = mdl.static_equilibrium_m(model)
+    x_ref, crossings = _solve_ivp_reference(model, x0, 0.0, t_grid)
+    assert crossings == 0
+    # k(t) seen by the kernel: F - c x' = k f(x) against the closed-form series
+    k_kernel = out["history"]["elastic_force_N"] / mdl.dead_zone(out["history"]["x_m"], model.half_backlash_m)
+    np.testing.assert_allclose(k_kernel, mdl.model_stiffness(model, t_grid), rtol=1e-12)
+    assert out["windows"][0]["x_rms_m"] == pytest.approx(np.sqrt(np.mean(x_ref ** 2)), rel=1e-9)
+    assert np.max(np.abs(out["history"]["x_m"] - x_ref)) < 1e-9 * np.max(np.abs(x_ref))
