@@ -190,9 +190,10 @@ def hertz_ellipse(k_min, k_max, force, E=E_STEEL, nu=NU_STEEL, E2=None, nu2=None
 
     out = {k: [] for k in ("a", "b", "p0", "approach", "e2")}
     for rt, Ai in zip(np.atleast_1d(ratio), np.atleast_1d(A)):
-        if rt - 1 < 1e-12:
+        if rt - 1 < 1e-4:
+            # (nearly) circular: equivalent radius R = 1/(2 sqrt(AB)), error O((B/A - 1)^2)
             m = 0.0
-            a = (3 * force / (8 * Es * Ai)) ** (1 / 3)   # circle: R = 1/(2A), a^3 = 3FR/(4E*)
+            a = (3 * force / (8 * Es * Ai * math.sqrt(rt))) ** (1 / 3)   # a^3 = 3FR/(4E*)
             b = a
             K = Ee = math.pi / 2
         else:

@@ -48,3 +48,10 @@ def test_load_scaling():
 def test_rejects_bad_curvature():
     with pytest.raises(ValueError):
         tca.hertz_ellipse(-1.0, 5.0, 100.0)
+
+
+def test_continuous_near_circle():
+    ref = tca.hertz_ellipse(10.0, 10.0 * (1 + 1.1e-4), 5000.0)
+    near = tca.hertz_ellipse(10.0, 10.0 * (1 + 0.9e-4), 5000.0)
+    for k in ("a", "b", "p0", "approach"):
+        assert near[k] == pytest.approx(ref[k], rel=1e-4)
