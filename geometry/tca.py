@@ -197,7 +197,7 @@ def hertz_ellipse(k_min, k_max, force, E=E_STEEL, nu=NU_STEEL, E2=None, nu2=None
             b = a
             K = Ee = math.pi / 2
         else:
-            m = brentq(lambda mm: g(mm) - rt, 1e-14, 1 - 1e-14, xtol=1e-15)
+            m = brentq(lambda mm: g(mm) - rt, 1e-7, 1 - 1e-14, xtol=1e-15)   # g(1e-7) - 1 ~ 1e-7 < 1e-4
             K, Ee = ellipk(m), ellipe(m)
             a = (3 * force * (K - Ee) / (2 * math.pi * Es * m * Ai)) ** (1 / 3)
             b = a * math.sqrt(1 - m)
