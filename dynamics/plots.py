@@ -103,7 +103,7 @@ def plot_poincare(x_m, v_m_per_s, path, skip=0):
     return _save(fig, path)
 
 
-def plot_sensitivity(tables, path, paper=None):
+def plot_sensitivity(tables, path, paper=None, title=None):
     """RMS displacement and force vs scale factor for each scaled parameter.
 
     Parameters
@@ -111,6 +111,8 @@ def plot_sensitivity(tables, path, paper=None):
     tables : dict parameter -> rows with factor, x_rms_m, F_rms_N (``sensitivity.sensitivity_tables``)
     paper : dict parameter -> rows (factor, x_rms_m, rate, F_rms_N, rate), e.g.
         ``paper_values.SENSITIVITY``; drawn as markers.
+    title : str, optional
+        Figure title (e.g. the reading).
     """
     params = list(tables)
     fig, ax = plt.subplots(2, len(params), figsize=(4 * len(params), 6), squeeze=False)
@@ -125,4 +127,6 @@ def plot_sensitivity(tables, path, paper=None):
         ax[0, j].set(title=p, ylabel="x_rms (mm)")
         ax[1, j].set(xlabel="factor (%)", ylabel="F_rms (kN)")
         ax[0, j].legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
     return _save(fig, path)

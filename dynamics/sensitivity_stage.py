@@ -149,4 +149,5 @@ def write(result, outdir, design):
     write_text(outdir / "tables.md", tables_markdown(result))
     for name in result["reading_order"]:
         _write_csv(result, name, outdir / f"tables_{name}.csv")
-        plots.plot_sensitivity(result["tables"][name], outdir / f"sensitivity_{name}.png", paper=paper_values.SENSITIVITY)
+        plots.plot_sensitivity(result["tables"][name], outdir / f"sensitivity_{name}.png", paper=paper_values.SENSITIVITY,
+                               title=f"reading {name}: {result['force_meaning'][name]}")
