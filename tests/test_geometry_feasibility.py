@@ -1,0 +1,103 @@
+"""Property checks over random feasible designs, refusal of infeasible ones, and the tca stage."""
+import math
+
+import numpy as np
+import pytest
+
+from design import DesignError, load_design
+from geometry import feasibility, params, stage, tca
+from geometry.params import GeometryError
+
+
+def _random_designs(n, seed=7):
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        parallel = rng.random() < 0.5
+        b1 = rng.uniform(20, 45)
+        S = 0.0 if parallel else rng.uniform(60, 110)
+        b2 = -b1 if parallel else S - b1
+        if not parallel and not 10 < b2 < 70:
+            continue
+        try:
+            gp = params._make("rand", 4e-3, int(rng.integers(8, 14)), int(rng.integers(30, 50)),
+                              rng.uniform(25e-3, 45e-3), rng.uniform(20e-3, 45e-3), 30.0, 6e-3, 6.6e-3,
+                              S, b1, b2, ha1=rng.uniform(3.2e-3, 4.2e-3))
+            feasibility.check_feasible(gp)
+        except GeometryError:
+            continue
+        out.append(gp)
+    return out
+
+
+@pytest.mark.parametrize("gp", _random_designs(5), ids=lambda g: f"S{math.degrees(g.shaft_angle):.0f}")
+def test_random_designs_conjugate(gp):
+    cs = tca.path(gp, 9)
+    assert np.max(np.abs(cs.transmission_error)) < 1e-10
+    assert np.max(cs.normal_misalignment) < 1e-9
+    R = 0.5 * gp.normal_module * gp.z1 * math.cos(gp.pressure_angle)
+    assert np.allclose(cs.lever_arm1, R, rtol=1e-9)
+    assert np.all(cs.kappa > 0)
+    assert 0 < tca.contact_ratio(gp) < gp.z1
+
+
+def test_pointed_teeth_refused():
+    with pytest.raises(GeometryError, match="pointed pinion teeth.*allowed range|pointed pinion teeth.*must be in"):
+        feasibility.check_pointed(params.hx2())
+    assert feasibility.check_pointed(params.hx2(addendum1=3.9e-3)) >= 0.25 * params.hx2().normal_module
+
+
+def test_max_addendum_is_the_limit():
+    gp = params.hx2()
+    h = feasibility.max_addendum1(gp)
+    assert feasibility.pinion_normal_thickness(gp, gp.r1 + h) == pytest.approx(0.25 * gp.normal_module, rel=1e-6)
+
+
+def test_no_contact_in_faces_refused():
+    gp = params.p1(face_centre1=0.1, face_centre2=-0.1)
+    with pytest.raises(GeometryError, match="no contact inside both faces"):
+        tca.engagement_window(gp)
+
+
+def test_envelope_trim_limit_refused(monkeypatch):
+    """HX2's envelope has no root / folds on ~13 % of the gear working flank (near the gear tip at one
+    face end, geometry-model.md); a stricter limit must refuse it with the fraction in the message."""
+    gp = params.hx2(addendum1=3.9e-3)
+    assert 0.05 < feasibility.check_feasible(gp)["envelope"]["trimmed_fraction"] < 0.25
+    monkeypatch.setattr(feasibility, "MAX_MISSING_ENVELOPE", 0.05)
+    with pytest.raises(GeometryError, match="(undercut of the gear flank|envelope without a solution).*at most 5 %"):
+        feasibility.check_feasible(gp)
+
+
+def test_parameter_range_refused():
+    with pytest.raises(GeometryError, match="rho2 .* allowed range"):
+        params.p1(rho2=5e-3)
+
+
+def test_stage_preflight_and_compute(design_variant, tmp_path):
+    bad = load_design(design_variant(name="bad"))               # default: pointed pinion
+    with pytest.raises(DesignError, match="addendum_pinion_factor"):
+        stage.preflight(bad)
+    wide = load_design(design_variant({("gear", "addendum_pinion_factor"): "1.0"}, name="wide"))
+    with pytest.raises(DesignError, match=r"\[fe\] engagement_deg"):
+        stage.preflight(wide)                                   # 160 deg > TCA window + 1 deg
+    ok = load_design(design_variant({("gear", "addendum_pinion_factor"): "1.0", ("fe", "engagement_deg"): "140.0",
+                                     ("fe", "positions"): "8"}, name="ok"))
+    stage.preflight(ok)
+
+    class Ctx:
+        def log(self, msg):
+            pass
+    r = stage.compute(ok, {}, Ctx())
+    gp = params.GearPairGeometry(**r["geometry"])
+    a, b = tca.engagement_window(gp)
+    assert r["engagement_rad"] == pytest.approx((a, b))
+    fe = r["fe_positions_rad"]
+    assert len(fe) == 8 and fe[-1] - fe[0] == pytest.approx(math.radians(140)) and 0.5 * (fe[0] + fe[-1]) == pytest.approx(0.5 * (a + b))
+    assert r["nominal_force_N"] == pytest.approx(100.0 / r["lever_arm_m"][0])
+    for k, shape in (("contact_point_m", 3), ("normal", 3), ("curvature_1_per_m", 2)):
+        assert r[k].shape == (len(r["phi_rad"]), shape)
+    stage.write(r, tmp_path, ok)
+    for f in ("summary.json", "tca.csv", "fe_positions.csv", "contact_path_pinion.png", "contact_path_gear.png",
+              "contact_ellipses.png"):
+        assert (tmp_path / f).stat().st_size > 100
