@@ -91,8 +91,12 @@ def main(argv=None) -> int:
     if args.dry_run:
         print_summary(dry_run(design, stages, cache, args.force), args.results_dir, design, dry=True)
         return 0
-    reports = run(design, stages, cache, args.results_dir, jobs=args.jobs, force=args.force,
-                  dask_scheduler=args.dask_scheduler, quiet=args.quiet)
+    try:
+        reports = run(design, stages, cache, args.results_dir, jobs=args.jobs, force=args.force,
+                      dask_scheduler=args.dask_scheduler, quiet=args.quiet)
+    except DesignError as exc:  # a check that needs an upstream result (e.g. the FE stiffness)
+        return bad_input(f"{exc}\n(stages before this one completed and are cached; nothing of "
+                         "the failing stage was written)")
     print_summary(reports, args.results_dir, design)
     return 0
 

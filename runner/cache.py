@@ -50,6 +50,7 @@ def changes(old: dict | None, new: dict) -> list[str]:
     """Human-readable list of what differs between two manifests."""
     if old is None:
         return ["never run for this design"]
+    new = json.loads(json.dumps(new))  # tuples -> lists, as the stored manifest has them
     out = []
     for group in ("sources", "libraries", "upstream"):
         a, b = old.get(group, {}), new[group]

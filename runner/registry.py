@@ -40,7 +40,13 @@ def _excitation_after(design):
     return ("tca", "stiffness") if design.excitation.stiffness_source == "fe" else ()
 
 
+def _report_after(design):
+    return ("tca", "stiffness", "excitation", "dynamics", "sensitivity")[
+        0 if design.excitation.stiffness_source == "fe" else 2:]
+
+
 _NUM = ("numpy", "scipy")
+SECTIONS_ALL = ("gear", "material", "load", "mesh", "fe", "excitation", "dynamics", "sensitivity")
 
 STAGES = (
     Stage("tca", "geometry.stage", ("gear", "material", "load", "fe"), (), _NUM + ("trimesh", "matplotlib"),
@@ -57,6 +63,8 @@ STAGES = (
     Stage("sensitivity", "dynamics.sensitivity_stage", ("gear", "load", "excitation", "dynamics", "sensitivity"),
           ("excitation",), _NUM + ("numba", "matplotlib"),
           "80-120 % studies of stiffness, transmission error and backlash (paper Tables 3-5)"),
+    Stage("report", "report.stage", SECTIONS_ALL, _report_after, ("numpy",),
+          "results/<design>/report.md: every stage's numbers, tables and figures in one document"),
 )
 
 BY_NAME = {s.name: s for s in STAGES}
@@ -81,8 +89,13 @@ def get(name: str) -> Stage:
 
 
 def plan(design, target: str | None = None) -> list[Stage]:
-    """The stages to run, in order, to reach ``target`` (all stages if None)."""
-    wanted = [get(target)] if target else list(STAGES)
+    """The stages to run, in order, to reach ``target``.
+
+    Without a target: everything the last stage (the report) needs. A design that takes its
+    stiffness from the paper's Table 2 therefore skips geometry and FE unless asked for them
+    (``--stage tca`` / ``--stage stiffness``).
+    """
+    wanted = [get(target)] if target else [STAGES[-1]]
     needed, order = set(), []
 
     def visit(stage):
