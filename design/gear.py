@@ -18,6 +18,12 @@ SECTION = Section("gear", "Tooth geometry: paper Table 1, plus the layout the pa
     Field("helix_angle_pinion_deg", "helix_angle_pinion_rad", float, "Pinion helix angle b1. Not in the paper.", "deg", 0.0, 75.0, low_open=True),
     Field("helix_angle_gear_deg", "helix_angle_gear_rad", float,
           "Gear helix angle b2 (crossed axes: S = b1 + b2; parallel: b2 = -b1). Not in the paper.", "deg", -75.0, 75.0),
+    Field("face_offset_pinion_mm", "face_offset_pinion_m", float,
+          "Axial shift of the pinion face mid-plane from the design contact point K0 (not in the paper).",
+          "mm", -500.0, 500.0, default=0.0),
+    Field("face_offset_gear_mm", "face_offset_gear_m", float,
+          "Axial shift of the gear face mid-plane from the design contact point K0 (not in the paper).",
+          "mm", -500.0, 500.0, default=0.0),
     Field("contact_height_factor", "contact_height_factor", float,
           "Distance l_K of the contact point from the pitch point along the normal, in units of rho1 "
           "(1.0: convex arc centre on the pitch helix, single-arc W-N practice).", "", 0.0, 2.0, default=1.0),

@@ -75,14 +75,14 @@ def test_parameter_range_refused():
 
 
 def test_stage_preflight_and_compute(design_variant, tmp_path):
-    bad = load_design(design_variant(name="bad"))               # default: pointed pinion
+    stage.preflight(load_design(design_variant(name="default")))   # the shipped design is feasible
+    bad = load_design(design_variant({("gear", "addendum_pinion_factor"): "1.2"}, name="bad"))
     with pytest.raises(DesignError, match="addendum_pinion_factor"):
-        stage.preflight(bad)
-    wide = load_design(design_variant({("gear", "addendum_pinion_factor"): "1.0"}, name="wide"))
+        stage.preflight(bad)                                    # JB 929-67's 1.2 m_p: pointed pinion
+    wide = load_design(design_variant({("gear", "face_offset_gear_mm"): "0.0"}, name="wide"))
     with pytest.raises(DesignError, match=r"\[fe\] engagement_deg"):
-        stage.preflight(wide)                                   # 160 deg > TCA window + 1 deg
-    ok = load_design(design_variant({("gear", "addendum_pinion_factor"): "1.0", ("fe", "engagement_deg"): "140.0",
-                                     ("fe", "positions"): "8"}, name="ok"))
+        stage.preflight(wide)                                   # 160 deg > TCA window (149.8) + 1 deg
+    ok = load_design(design_variant({("fe", "engagement_deg"): "140.0", ("fe", "positions"): "8"}, name="ok"))
     stage.preflight(ok)
 
     class Ctx:
