@@ -1,0 +1,177 @@
+"""OpenCASCADE (gmsh) solid of a tooth sector lofted through exact transverse sections.
+
+Each section of :func:`geometry.solids.tooth_sections` becomes one closed wire: circle arcs
+(``occ.addCircleArc``) for the bore / rim, root, fillet and tip segments, lines for the sector
+sides and chamfers, and interpolating splines (``occ.addSpline``) through the exact flank
+points.  ``occ.addThruSections`` (smooth, not ruled) lofts the wires into one volume with one
+B-spline face per section segment plus the two planar end faces.  The lofted flank faces are
+open patches (no seam, no pole) because each flank is one edge of every wire.
+
+Faces are classified afterwards by sampling each face and finding the nearest section
+segment (a KD-tree over the section points), so the result does not depend on the order in
+which OpenCASCADE returns them.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .params import GearPairGeometry, GeometryError
+from . import solids as _solids
+
+GROUPS = ("drive_flank", "coast_flank", "tip", "root", "bore", "rim", "sides", "ends")
+
+
+def _add_wire(occ, sec, k, order):
+    """Curves of station k as one closed wire; returns the wire tag."""
+    seg, cen = sec["segments"], sec["arc_centres"]
+    # junction points shared by consecutive segments
+    first = {nm: seg[nm][k, 0] for nm in order}
+    junction = {}
+    for nm in order:
+        x, y, z = first[nm]
+        junction[nm] = occ.addPoint(float(x), float(y), float(z))
+    curves = []
+    for i, nm in enumerate(order):
+        p0 = junction[nm]
+        p1 = junction[order[(i + 1) % len(order)]]
+        kind = _solids.KINDS[nm]
+        pts = seg[nm][k]
+        if kind in ("arc0", "arc"):
+            c = cen[nm][k]
+            pc = occ.addPoint(float(c[0]), float(c[1]), float(c[2]))
+            curves.append(occ.addCircleArc(p0, pc, p1))
+        elif kind == "line":
+            curves.append(occ.addLine(p0, p1))
+        else:
+            mid = [occ.addPoint(float(x), float(y), float(z)) for x, y, z in pts[1:-1]]
+            curves.append(occ.addSpline([p0] + mid + [p1]))
+    return occ.addWire(curves, checkClosed=True)
+
+
+def _classify(gmsh, sec, surfaces, tol_end):
+    """Group name of each surface tag: nearest segment of sample points (majority)."""
+    order = sec["order"]
+    pts, lab = [], []
+    for j, nm in enumerate(order):
+        P = sec["segments"][nm].reshape(-1, 3)
+        pts.append(P)
+        lab.append(np.full(len(P), j))
+    tree = cKDTree(np.concatenate(pts))
+    lab = np.concatenate(lab)
+    z0, z1 = sec["z"][0], sec["z"][-1]
+    out = {}
+    g = np.linspace(0.2, 0.8, 4)
+    for s in surfaces:
+        lo, hi = gmsh.model.getParametrizationBounds(2, s)
+        U, V = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]), indexing="ij")
+        X = np.asarray(gmsh.model.getValue(2, s, np.stack([U.ravel(), V.ravel()], -1).ravel())).reshape(-1, 3)
+        if np.all(np.abs(X[:, 2] - z0) < tol_end) or np.all(np.abs(X[:, 2] - z1) < tol_end):
+            out[s] = ("ends", None)
+            continue
+        _, idx = tree.query(X)
+        j = np.bincount(lab[idx], minlength=len(order)).argmax()
+        out[s] = (sec["names"][order[j]], order[j])
+    return out
+
+
+def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile: int = 25,
+              sections: dict | None = None) -> dict:
+    """Build the tooth sector as one OCC volume in the current (initialised) gmsh model.
+
+    The caller owns gmsh (``gmsh.initialize()`` and ``gmsh.model.add(...)`` done); the model
+    is synchronised on return.  Coordinates in metres, body frame of the member.
+
+    Returns
+    -------
+    dict
+        ``volume``: tag of the (single) volume; ``surfaces``: {group: [surface tags]} with the
+        groups drive_flank, coast_flank, tip (tip + chamfers), root (root + fillets), bore
+        (pinion) or rim (gear), sides, ends; ``segments``: {section segment: [surface tags]};
+        ``sections``: the section dict used.
+    """
+    import gmsh
+    sec = sections if sections is not None else _solids.tooth_sections(gp, which, n_sections, n_profile)
+    occ = gmsh.model.occ
+    order = sec["order"]
+    wires = [_add_wire(occ, sec, k, order) for k in range(len(sec["z"]))]
+    out = occ.addThruSections(wires, makeSolid=True, makeRuled=False)
+    occ.synchronize()
+    vols = [t for d, t in out if d == 3]
+    if len(vols) != 1:
+        raise GeometryError(f"{which}: addThruSections gave {len(vols)} volumes, expected 1")
+    vol = vols[0]
+    # drop the construction curves/points not used by the volume
+    _, surf = gmsh.model.getAdjacencies(3, vol)
+    cls = _classify(gmsh, sec, [int(s) for s in surf], tol_end=1e-7)
+    groups = {g: [] for g in ("drive_flank", "coast_flank", "tip", "root",
+                              "bore" if which == "pinion" else "rim", "sides", "ends")}
+    segs = {nm: [] for nm in order}
+    for s, (g, nm) in cls.items():
+        groups[g].append(s)
+        if nm is not None:
+            segs[nm].append(s)
+    return {"volume": vol, "surfaces": groups, "segments": segs, "sections": sec}
+
+
+def occ_mass(vol: int) -> float:
+    """Volume [m^3] of an OCC volume (gmsh.model.occ.getMass)."""
+    import gmsh
+    return float(gmsh.model.occ.getMass(3, vol))
+
+
+def flank_deviation(gp: GearPairGeometry, which: str, built: dict, flank: str = "drive_flank",
+                    n_check: int | None = None) -> dict:
+    """Distance between the OCC flank face and exact flank points halfway between the stations.
+
+    The exact points come from the sections at 2 n - 1 stations (the odd ones are midway
+    between the lofted stations, where the loft interpolation error is largest); only points
+    on the exact part of the flank (not the relief) are used.
+
+    Returns dict with max_m, rms_m, n (points), and the points' distances ``d`` [m].
+    """
+    import gmsh
+    sec = built["sections"]
+    K = len(sec["z"])
+    fine = _solids.tooth_sections(gp, which, 2 * K - 1, len(sec["segments"]["flank_lo"][0]))
+    side = sec["drive_side"] if flank == "drive_flank" else ("lo" if sec["drive_side"] == "hi" else "hi")
+    nm = "flank_" + side
+    P = fine["segments"][nm][1::2]
+    ex = fine["exact"][nm][1::2]
+    X = P[ex]
+    if n_check is not None and len(X) > n_check:
+        X = X[np.linspace(0, len(X) - 1, n_check).astype(int)]
+    tags = built["surfaces"][flank]
+    d = np.full(len(X), np.inf)
+    for t in tags:
+        Y = np.asarray(gmsh.model.getClosestPoint(2, t, X.ravel())[0]).reshape(-1, 3)
+        d = np.minimum(d, np.linalg.norm(Y - X, axis=-1))
+    return {"max_m": float(d.max()), "rms_m": float(np.sqrt(np.mean(d ** 2))), "n": int(len(d)), "d": d}
+
+
+def export(gp: GearPairGeometry, which: str, path, n_sections: int = 33, n_profile: int = 25) -> Path:
+    """Write the tooth sector to ``path``: ``.stl`` (trimesh surface) or ``.step``/``.stp`` (OCC)."""
+    path = Path(path)
+    suf = path.suffix.lower()
+    if suf == ".stl":
+        mesh = _solids.tooth_trimesh(gp, which, n_sections, n_profile)
+        mesh.export(str(path))
+        return path
+    if suf in (".step", ".stp"):
+        import gmsh
+        own = not gmsh.isInitialized()
+        if own:
+            gmsh.initialize(["-noenv"], interruptible=False)
+            gmsh.option.setNumber("General.Terminal", 0)
+        try:
+            gmsh.model.add(f"{which}_tooth")
+            tooth_occ(gp, which, n_sections, n_profile)
+            gmsh.write(str(path))
+            gmsh.model.remove()
+        finally:
+            if own:
+                gmsh.finalize()
+        return path
+    raise ValueError(f"unknown export suffix {path.suffix!r}: use .stl, .step or .stp")
