@@ -43,12 +43,12 @@ def test_random_designs_conjugate(gp):
 
 def test_pointed_teeth_refused():
     with pytest.raises(GeometryError, match="pointed pinion teeth.*allowed range|pointed pinion teeth.*must be in"):
-        feasibility.check_pointed(params.hx2())
+        feasibility.check_pointed(params.hx2(addendum1=4.8e-3))     # JB 929-67's 1.2 m_p
     assert feasibility.check_pointed(params.hx2(addendum1=3.9e-3)) >= 0.25 * params.hx2().normal_module
 
 
 def test_max_addendum_is_the_limit():
-    gp = params.hx2()
+    gp = params.hx2(addendum1=4.8e-3)
     h = feasibility.max_addendum1(gp)
     assert feasibility.pinion_normal_thickness(gp, gp.r1 + h) == pytest.approx(0.25 * gp.normal_module, rel=1e-6)
 
