@@ -66,11 +66,42 @@ def build_readings(design, excitation: dict) -> dict:
     return readings
 
 
+def source_comparison(design, excitation: dict, fe_physical: dict) -> list:
+    """FE-derived k(t) against the paper's Table 2, both run in the physical reading.
+
+    Returns one row per source: mean stiffness, peak-to-peak ripple, x_rms, F_rms (SI).
+    """
+    from excitation.fourier import evaluate
+    table2 = dict(excitation, a=np.asarray(excitation["table2_a"]), b=np.asarray(excitation["table2_b"]))
+    t2_physical = run_case(build_readings(design, table2)[R.PHYSICAL])
+    rows = []
+    for source, exc, out in (("fe", excitation, fe_physical), ("paper-table2", table2, t2_physical)):
+        k = evaluate(exc["a"], exc["b"], np.asarray(excitation["phase"]))
+        rows.append(dict(source=source, stiffness_mean_N_per_m=float(np.asarray(exc["a"])[0]),
+                         stiffness_ripple_N_per_m=float(k.max() - k.min()),
+                         x_rms_m=out["x_rms_m"], F_rms_N=out["F_rms_N"], F_max_N=out["F_max_N"]))
+    return rows
+
+
+def source_comparison_markdown(rows) -> str:
+    lines = ["# Dynamics from the FE stiffness against the paper's Table 2 (physical reading)", "",
+             "| stiffness source | mean k (N/m) | ripple p-p (N/m) | x_rms (mm) | F_rms (N) | F_max (N) |",
+             "|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['source']} | {r['stiffness_mean_N_per_m']:.4e} | {r['stiffness_ripple_N_per_m']:.4e} "
+                     f"| {r['x_rms_m'] * 1e3:.5f} | {r['F_rms_N']:.5g} | {r['F_max_N']:.5g} |")
+    return "\n".join(lines) + "\n"
+
+
 def compute(design, inputs, ctx):
     readings = build_readings(design, inputs["excitation"])
     names = list(readings)
     outs = ctx.map_items(run_reading, [readings[n] for n in names], names, desc="readings")
+    comparison = None
+    if design.excitation.stiffness_source == "fe":
+        comparison = source_comparison(design, inputs["excitation"], outs[names.index(R.PHYSICAL)])
     return {
+        "source_comparison": comparison,
         "reading_order": names,
         "readings": dict(zip(names, outs)),
         "descriptions": {n: readings[n].description for n in names},
@@ -187,6 +218,8 @@ def _figures(result, name, outdir):
 def write(result, outdir, design):
     write_json(outdir / "summary.json", summary(result))
     write_text(outdir / "paper_comparison.md", comparison_markdown(result))
+    if result.get("source_comparison"):
+        write_text(outdir / "source_comparison.md", source_comparison_markdown(result["source_comparison"]))
     for name in result["reading_order"]:
         _write_history(result["readings"][name], outdir / f"history_{name}")
         _figures(result, name, outdir)
