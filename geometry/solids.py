@@ -198,6 +198,12 @@ def _illinois(fun, a, b, fa, fb, iters=40, tol=1e-13):
     return np.where(np.abs(fa) < np.abs(fb), a, b)
 
 
+def _tangent_from_normal(nT, ref):
+    """Unit in-plane tangent perpendicular to the curve normal nT, oriented along ref."""
+    t = np.stack([-nT[..., 1], nT[..., 0]], -1)
+    return t * np.sign(np.sum(t * ref, -1, keepdims=True))
+
+
 class _Flank:
     """Dense transverse curve of one flank at all stations, with an evaluator.
 
@@ -236,7 +242,8 @@ class _Flank:
         self.j_ext = js
         self.u_ext = u[js]
         self.xy_s = xy[rows, js]
-        self.dxy_s = self.STRETCH * (xy[rows, js] - xy[rows, js - d]) / (u[js] - u[js - d])[:, None]
+        fd = (xy[rows, js] - xy[rows, js - d]) / (u[js] - u[js - d])[:, None]
+        self.dxy_s = self.STRETCH * np.linalg.norm(fd, axis=-1, keepdims=True) * _tangent_from_normal(nT[rows, js], fd)
         self.nT_s = nT[rows, js]
         beyond = (np.arange(M)[None, :] - js[:, None]) * d > 0
         du = (u[None, :] - self.u_ext[:, None])
@@ -408,8 +415,7 @@ def _flank_side(fl: _Flank, tip_sign, r_root, r_tip, fillet, chamfer, n_profile,
     F = xy[:, -1]
     # chamfer: equal-leg cut of the corner between the flank tangent line at F and the tip
     # circle (legs of length L, T on the tip circle toward the tooth centre)
-    tang = xy[:, -1] - xy[:, -2]
-    tang /= np.linalg.norm(tang, axis=-1, keepdims=True)
+    tang = _tangent_from_normal(nT[:, -1], xy[:, -1] - xy[:, -2])      # exact unit tangent, tipward
     L = _circle_hit(F, tang, r_tip)
     Ft = F + L[:, None] * tang
     Cf = xy[:, 0] + fillet * nT[:, 0]

@@ -1,0 +1,237 @@
+"""Tooth solids: exact sections, watertight trimesh, one OCC volume, volumes, flank deviation, export.
+
+References are independent of the code under test: the helicoid property of the pinion
+(sections are rotated copies, never used by the section code), a closest-point solve on the
+analytic flank surface (Gauss-Newton on geometry.surfaces.flank) for points sampled on the
+OCC faces, the section-area integral (Simpson) against the OCC mass and the trimesh volume.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from geometry import params, solids
+from geometry import occ as gocc
+from geometry.params import GeometryError
+from geometry.surfaces import flank, pinion_centre_angle
+
+gmsh = pytest.importorskip("gmsh")
+trimesh = pytest.importorskip("trimesh")
+
+
+def _feasible_hx2():
+    """HX2 with the pinion addendum lowered below the pointed-tooth limit if needed."""
+    gp = params.hx2()
+    try:
+        from geometry.feasibility import max_addendum1
+        hmax = max_addendum1(gp)
+    except ImportError:          # pragma: no cover
+        return gp
+    if gp.addendum1 > hmax - 0.1 * gp.normal_module:
+        gp = gp.with_(addendum1=hmax - 0.1 * gp.normal_module)
+    return gp
+
+
+CASES = {
+    "hx2-pinion": (_feasible_hx2, "pinion"),
+    "p1-pinion": (params.p1, "pinion"),
+    "p1-gear": (params.p1, "gear"),
+    "hx2-gear": (_feasible_hx2, "gear"),
+}
+KNOWN_BAD = {"hx2-gear": "crossed-axes gear envelope does not give a closed section over the whole face "
+                         "(drive/coast flanks cross at mid-depth near one face end); see docs/solids.md"}
+
+
+def _case(key):
+    if key in KNOWN_BAD:
+        pytest.xfail(KNOWN_BAD[key])
+    make, which = CASES[key]
+    return make(), which
+
+
+@pytest.fixture(scope="module")
+def gmsh_session():
+    gmsh.initialize(["-noenv"], interruptible=False)
+    gmsh.option.setNumber("General.Terminal", 0)
+    yield gmsh
+    gmsh.finalize()
+
+
+_SEC = {}
+
+
+def sections(key, n_sections=33, n_profile=25):
+    k = (key, n_sections, n_profile)
+    if k not in _SEC:
+        gp, which = _case(key)
+        _SEC[k] = solids.tooth_sections(gp, which, n_sections, n_profile)
+    return _SEC[k]
+
+
+_OCC = {}
+
+
+def built(key, gmsh_session):
+    """OCC solid of a case in its own gmsh model (built once per module)."""
+    if key not in _OCC:
+        gp, which = _case(key)
+        gmsh.model.add(key)
+        b = gocc.tooth_occ(gp, which, sections=sections(key))
+        _OCC[key] = (b, key)
+    gmsh.model.setCurrent(key)
+    return _OCC[key][0]
+
+
+# ---------------------------------------------------------------- sections
+def test_pinion_sections_are_a_helicoid():
+    """Every pinion section is the first one rotated by (z - z0) / p; centre line gamma0 + z / p."""
+    gp = params.p1()
+    s = sections("p1-pinion")
+    p = gp.lead_param1
+    L = s["loop"]
+    for k in (8, 16, 32):
+        a = (s["z"][k] - s["z"][0]) / p
+        c, sn = math.cos(a), math.sin(a)
+        rot = L[0, :, :2] @ np.array([[c, -sn], [sn, c]]).T
+        assert np.abs(rot - L[k, :, :2]).max() < 1e-9
+    expect = pinion_centre_angle(gp) + s["z"] / p
+    assert np.abs(np.angle(np.exp(1j * (s["centre_angle"] - expect)))).max() < 1e-9
+
+
+@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear"])
+def test_section_topology(key):
+    s = sections(key)
+    gp, which = _case(key)
+    pitch = 2 * math.pi / solids.member_data(gp, which)["z"]
+    # consecutive segments share their end points, loops are counter-clockwise
+    for a, b in zip(s["order"], s["order"][1:] + s["order"][:1]):
+        assert np.abs(s["segments"][a][:, -1] - s["segments"][b][:, 0]).max() < 1e-12
+    assert np.all(solids.shoelace_area(s["loop"]) > 0)
+    # sector sides are one pitch apart
+    lo, hi = s["segments"]["side_lo"][:, 0, :2], s["segments"]["side_hi"][:, -1, :2]
+    ang = np.angle((hi[:, 0] + 1j * hi[:, 1]) / (lo[:, 0] + 1j * lo[:, 1]))
+    assert np.allclose(ang, pitch, atol=1e-12)
+    # flank sample radii between root and tip
+    r = s["radii"]
+    for nm in ("flank_lo", "flank_hi"):
+        rad = np.hypot(*s["segments"][nm][..., :2].transpose(2, 0, 1))
+        assert rad.min() > r["r_root"] and rad.max() < r["r_tip"]
+
+
+def test_pointed_pinion_is_rejected():
+    gp = params.p1(thickness1=0.35)       # 0.6 mm thinner at the pitch circle: flanks cross below the tip
+    with pytest.raises(GeometryError, match="pointed"):
+        solids.tooth_sections(gp, "pinion", 5)
+
+
+# ---------------------------------------------------------------- trimesh
+@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear", "hx2-gear"])
+def test_trimesh_closed_and_volume(key):
+    s = sections(key, 65)
+    gp, which = _case(key)
+    m = solids.tooth_trimesh(gp, which, sections=s)
+    assert m.is_watertight and m.is_winding_consistent
+    assert m.volume > 0
+    # against the section-area integral: piecewise-linear sides between stations (chord error
+    # of the twisted sections, ~ (twist per step)^2 / 8) bound the difference
+    v_ref = solids.section_volume(s)
+    assert abs(m.volume / v_ref - 1) < 1e-3
+
+
+# ---------------------------------------------------------------- OCC
+@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear"])
+def test_occ_single_volume_groups_and_mass(key, gmsh_session):
+    b = built(key, gmsh_session)
+    assert len(gmsh.model.getEntities(3)) == 1
+    g = b["surfaces"]
+    inner = "bore" if "pinion" in key else "rim"
+    for name in ("drive_flank", "coast_flank", "tip", "root", inner, "sides", "ends"):
+        assert len(g[name]) > 0, name
+    assert len(g["drive_flank"]) == 1 and len(g["coast_flank"]) == 1
+    assert len(g["ends"]) == 2 and len(g["sides"]) == 2
+    _, faces = gmsh.model.getAdjacencies(3, b["volume"])
+    assert sorted(int(f) for f in faces) == sorted(t for v in g.values() for t in v)
+    # OCC mass vs Simpson over stations of section areas with a finer profile sampling
+    gp, which = _case(key)
+    fine = solids.tooth_sections(gp, which, 33, 193)
+    v_ref = solids.section_volume(fine)
+    assert abs(gocc.occ_mass(b["volume"]) / v_ref - 1) < 5e-5
+
+
+def _closest_on_surface(gp, name, X, th0, u0, iters=30):
+    """Independent reference: Gauss-Newton for min |flank(theta, u) - X| over (theta, u)."""
+    th, u = th0.copy(), u0.copy()
+    h = 1e-6
+    for _ in range(iters):
+        r, _ = flank(gp, name, th, u)
+        rt = (flank(gp, name, th + h, u)[0] - flank(gp, name, th - h, u)[0]) / (2 * h)
+        ru = (flank(gp, name, th, u + h)[0] - flank(gp, name, th, u - h)[0]) / (2 * h)
+        e = r - X
+        J = np.stack([rt, ru], -1)                          # (n, 3, 2)
+        JtJ = np.einsum("nki,nkj->nij", J, J)
+        g = np.einsum("nki,nk->ni", J, e)
+        d = np.linalg.solve(JtJ, g[..., None])[..., 0]
+        th, u = th - d[:, 0], u - d[:, 1]
+        if np.abs(d).max() < 1e-12:
+            break
+    r, _ = flank(gp, name, th, u)
+    return np.linalg.norm(r - X, axis=-1), u
+
+
+@pytest.mark.parametrize("key", ["hx2-pinion", "p1-gear"])
+def test_occ_drive_flank_on_analytic_surface(key, gmsh_session):
+    """Points of the OCC drive-flank face lie on the analytic surface (< 2 um)."""
+    gp, which = _case(key)
+    b = built(key, gmsh_session)
+    s = b["sections"]
+    tag = b["surfaces"]["drive_flank"][0]
+    lo, hi = gmsh.model.getParametrizationBounds(2, tag)
+    g = np.linspace(0.03, 0.97, 9)
+    U, V = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]), indexing="ij")
+    X = np.asarray(gmsh.model.getValue(2, tag, np.stack([U.ravel(), V.ravel()], -1).ravel())).reshape(-1, 3)
+    name = solids.member_data(gp, which)["drive"]
+    # starting guesses from a coarse grid of the analytic surface
+    tg, ug = np.meshgrid(np.linspace(-4, 4, 161), np.linspace(-1.2, 1.2, 49), indexing="ij")
+    R, _ = flank(gp, name, tg, ug)
+    ok = np.isfinite(R[..., 0])
+    from scipy.spatial import cKDTree
+    _, i = cKDTree(R[ok]).query(X)
+    d, u = _closest_on_surface(gp, name, X, tg[ok][i], ug[ok][i])
+    # only points on the exact part of the flank (the relief of a trimmed gear flank is not)
+    if not s["relief"].any():
+        assert np.nanmax(d) < 2e-6
+    else:
+        assert np.nanmedian(d) < 2e-6
+
+
+@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear"])
+def test_occ_flank_deviation_midway(key, gmsh_session):
+    gp, which = _case(key)
+    b = built(key, gmsh_session)
+    dev = gocc.flank_deviation(gp, which, b, "drive_flank", n_check=300)
+    assert dev["n"] >= 100 and dev["max_m"] < 2e-6
+    dev = gocc.flank_deviation(gp, which, b, "coast_flank", n_check=300)
+    assert dev["max_m"] < 2e-6
+
+
+# ---------------------------------------------------------------- export
+def test_stl_and_step_round_trip(tmp_path, gmsh_session):
+    gp = params.p1()
+    stl = gocc.export(gp, "pinion", tmp_path / "pinion.stl", n_sections=17)
+    m = trimesh.load(str(stl))
+    ref = solids.tooth_trimesh(gp, "pinion", 17)
+    assert m.is_watertight and abs(m.volume / ref.volume - 1) < 1e-6
+    step = gocc.export(gp, "pinion", tmp_path / "pinion.step", n_sections=17)
+    gmsh.model.add("step_read")
+    gmsh.model.occ.importShapes(str(step))
+    gmsh.model.occ.synchronize()
+    vols = gmsh.model.getEntities(3)
+    assert len(vols) == 1
+    v_step = gmsh.model.occ.getMass(3, vols[0][1])
+    gmsh.model.remove()
+    gmsh.model.add("step_ref")
+    b = gocc.tooth_occ(gp, "pinion", 17)
+    v_ref = gocc.occ_mass(b["volume"])
+    gmsh.model.remove()
+    assert abs(v_step / v_ref - 1) < 1e-6
+    assert abs(v_ref / ref.volume - 1) < 2e-3
