@@ -105,7 +105,7 @@ def _init_gmsh(gmsh):
 
 def mesh_volume(build: Callable, size: Callable, order: int = 2,
                 projectors: dict | None = None, optimize: bool = True,
-                seed: int = 0) -> VolumeMesh:
+                seed: int = 0, high_order_optimize: int = 0) -> VolumeMesh:
     """Mesh the geometry made by ``build(gmsh)`` with the size field ``size``.
 
     Parameters
@@ -141,7 +141,10 @@ def mesh_volume(build: Callable, size: Callable, order: int = 2,
         if optimize:
             gmsh.model.mesh.optimize("")
         if order == 2:
+            # untangle curved P2 elements (negative Jacobians at coarse sizes on curved faces)
             gmsh.model.mesh.setOrder(2)
+            if high_order_optimize:
+                gmsh.model.mesh.optimize("HighOrder")
         return _read_back(gmsh, order, projectors or {})
     finally:
         gmsh.finalize()

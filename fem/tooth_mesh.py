@@ -1,0 +1,158 @@
+"""Quadratic tetrahedral mesh of one tooth (pinion or gear), refined along its contact path.
+
+The solid is :func:`geometry.occ.tooth_occ` (exact transverse sections lofted in OCC, body
+frame of the member, axis z). The size field is ``h(d) = min(h_max, h_c + g max(0, d - r))``
+with d the distance to the contact path of the whole engagement on this member, h_c the
+element size on the path (``[mesh] contact_size_factor`` x the smallest Hertz semi-minor
+axis along the path at the nominal load), r the half-width of the refined band
+(``[mesh] contact_band_mm``, at least 1.2 x the largest Hertz semi-major axis), g the growth
+(``[mesh] growth``) and h_max ``[mesh] size_max_mm``. After second-order elevation (gmsh puts
+mid-side nodes on the OCC faces) every node of the drive flank is projected onto the
+analytic flank (geometry.surfaces), whose normals are kept for the contact.
+
+Lengths in metres.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from geometry import surfaces as S
+
+from .mesh import VolumeMesh, mesh_volume, path_size_field
+
+FLANK_NAME = {"pinion": "pinion_drive", "gear": "gear_drive"}
+CLAMPED_GROUP = {"pinion": "bore", "gear": "rim"}
+PROJECT_TOL = 20e-6   # [m] farther flank nodes are on the trimmed relief, not the exact flank
+
+
+@dataclass(frozen=True)
+class MeshSpec:
+    """Sizes of one tooth mesh [m]."""
+
+    h_contact: float
+    band: float
+    h_max: float
+    growth: float
+    order: int = 2
+    n_sections: int = 33
+
+
+# ------------------------------------------------------------ flank projection
+def _flank_grid(gp, name, theta_range, n_theta=400, n_u=81, u_max=1.1):
+    th = np.linspace(*theta_range, n_theta)
+    u = np.linspace(-u_max, u_max, n_u)
+    T, U = np.meshgrid(th, u, indexing="ij")
+    r, _ = S.flank(gp, name, T.ravel(), U.ravel())
+    ok = np.all(np.isfinite(r), axis=1)
+    return T.ravel()[ok], U.ravel()[ok], r[ok]
+
+
+def project_to_flank(gp, name, X, theta_range=(-4.0, 4.0), iters=8):
+    """Closest points of the analytic flank ``name`` to points X (3, n) [m] (body frame).
+
+    Starts from the nearest of a dense (theta, u) sample and runs Gauss-Newton on
+    |r(theta, u) - X|^2. Returns (Y (3, n), normals (3, n) outward, theta, u, distance).
+    """
+    X = np.asarray(X, float)
+    if X.shape[1] == 0:
+        e = np.zeros(0)
+        return X.copy(), X.copy(), e, e, e
+    T, U, R = _flank_grid(gp, name, theta_range)
+    _, idx = cKDTree(R).query(X.T)
+    th, u = T[idx].copy(), U[idx].copy()
+    for _ in range(iters):
+        r, n, rt, ru = S.flank_derivatives(gp, name, th, u)
+        e = r - X.T
+        a11, a12, a22 = (rt * rt).sum(1), (rt * ru).sum(1), (ru * ru).sum(1)
+        b1, b2 = (rt * e).sum(1), (ru * e).sum(1)
+        det = a11 * a22 - a12 ** 2
+        dth = (a22 * b1 - a12 * b2) / det
+        du = (a11 * b2 - a12 * b1) / det
+        th, u = th - dth, u - du
+        if np.nanmax(np.abs(dth) + np.abs(du)) < 1e-12:
+            break
+    r, n = S.flank(gp, name, th, u)
+    d = np.linalg.norm(r - X.T, axis=1)
+    return r.T, n.T, th, u, d
+
+
+# ------------------------------------------------------------ sizes and mesh
+def contact_path_body(gp, which, phi):
+    """Contact points of the unloaded TCA at pinion angles phi, in the body frame (n, 3)."""
+    from geometry import tca
+    cs = tca.contact_states(gp, np.asarray(phi, float), strict=False)
+    P = cs.point_pinion if which == "pinion" else cs.point_gear
+    return P[np.all(np.isfinite(P), axis=1)]
+
+
+def mesh_spec(mesh_cfg, hertz_a, hertz_b, order=None) -> MeshSpec:
+    """MeshSpec from the [mesh] design section and the Hertz axes along the path [m]."""
+    h_c = mesh_cfg.contact_size_factor * float(np.min(hertz_b))
+    band = max(mesh_cfg.contact_band_m, 1.2 * float(np.max(hertz_a)))
+    return MeshSpec(h_contact=h_c, band=band, h_max=mesh_cfg.size_max_m,
+                    growth=mesh_cfg.growth, order=order or mesh_cfg.element_order)
+
+
+def mesh_tooth(gp, which: str, path_points: np.ndarray, spec: MeshSpec) -> tuple[VolumeMesh, dict]:
+    """Mesh one tooth; returns the VolumeMesh and a report (quality, projection, timing).
+
+    Physical groups: every surface group of ``tooth_occ`` (drive_flank, coast_flank, tip,
+    root, bore or rim, sides, ends) and the volume 'tooth'.
+    """
+    import time
+    from geometry.occ import tooth_occ
+
+    t0 = time.perf_counter()
+    info = {}
+
+    def build(gmsh):
+        out = tooth_occ(gp, which, n_sections=spec.n_sections)
+        for g, tags in out["surfaces"].items():
+            if tags:
+                gmsh.model.addPhysicalGroup(2, tags, name=g)
+        gmsh.model.addPhysicalGroup(3, [out["volume"]], name="tooth")
+        info["volume_occ_m3"] = float(gmsh.model.occ.getMass(3, out["volume"]))
+
+    size = path_size_field(path_points, spec.h_contact, spec.h_max, spec.band, spec.growth)
+    name = FLANK_NAME[which]
+    proj_report = {}
+
+    def projector(X):
+        # nodes on the exact part of the flank move by the loft error (~1 um); nodes of a
+        # trimmed relief (gear tip) are farther from the analytic surface and stay
+        Y, _, _, _, d = project_to_flank(gp, name, X)
+        ok = d < PROJECT_TOL
+        proj_report["max_move_m"] = float(np.max(d[ok])) if ok.any() else 0.0
+        proj_report["not_projected"] = int((~ok).sum())
+        Y[:, ~ok] = X[:, ~ok]
+        return Y
+
+    vm = mesh_volume(build, size, order=spec.order, projectors={"drive_flank": projector},
+                     high_order_optimize=2)
+    vm.quality.update(info)
+    vm.quality["projection_max_move_m"] = proj_report.get("max_move_m", 0.0)
+    vm.quality["flank_nodes_not_projected"] = proj_report.get("not_projected", 0)
+    vm.quality["n_nodes"] = vm.n_nodes
+    vm.quality["n_dofs"] = vm.n_dofs
+    vm.quality["mesh_s"] = time.perf_counter() - t0
+    return vm, vm.quality
+
+
+def estimate_dofs(gp, which, spec: MeshSpec, path_length: float) -> int:
+    """Rough P2 DOF count: band volume at h_c plus the rest of the tooth at the graded size.
+
+    Used by the stage's memory guard before any meshing; within a factor ~2.
+    """
+    if which == "pinion":
+        r_in, r_out, z, b = gp.bore_radius1, gp.tip_radius1, gp.z1, gp.face_width1
+    else:
+        r_in, r_out, z, b = gp.rim_radius2, gp.tip_radius2, gp.z2, gp.face_width2
+    vol = np.pi * (r_out ** 2 - r_in ** 2) / z * b * 0.8
+    band_vol = min(vol, path_length * np.pi * spec.band ** 2 / 2)
+    h_mid = min(spec.h_max, spec.h_contact + spec.growth * 2 * spec.band)
+    # P2 tets: about 1.4 nodes per h^3 volume (vertices ~ 0.2 / h^3 x 7 with mid-side nodes)
+    n = 1.4 * (band_vol / spec.h_contact ** 3 + max(vol - band_vol, 0) / h_mid ** 3)
+    return int(3 * n)
