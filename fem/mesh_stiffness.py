@@ -1,0 +1,341 @@
+"""Single-pair mesh stiffness K = F / delta by frictionless 3D contact of one tooth pair.
+
+Each member keeps one mesh, refined along its whole contact path, factorised once; the
+normal compliance G of its candidate drive-flank nodes (the band around the path) comes
+from one solve per node (:func:`prepare_body`). A position (pinion angle phi1) then only
+places both bodies rigidly at the TCA configuration and solves a small contact problem
+(:func:`solve_position`):
+
+* contact grid: square cells in the tangent plane at the TCA contact point K, axes along
+  the principal relative-curvature directions, covering 1.5 x the Hertz ellipse; each cell
+  has n_sub^2 sub-points;
+* gaps from the ANALYTIC flanks: the line through a sub-point along the common normal N
+  meets the pinion flank at K + s1 N and the gear flank at K + s2 N (Newton on the
+  surface equations), g0 = s2 - s1 (>= 0, 0 at K);
+* the pinion bore sits on a rigid hub whose rotation theta is the extra unknown: a point
+  x closes its gap by theta (e_z x x) . N = theta m(x); the gear rim is clamped;
+* the torque condition m . lambda = T (T = [load] torque_pinion) fixes theta;
+  complementarity solved by the primal-dual active set (fem.contact).
+
+Results per position: rotation theta (from the zero-load first-contact position, which is
+the TCA configuration), normal force F = sum lambda, delta = R theta with R the TCA lever
+arm k . (K x N), K = F / delta, contact area, ellipse, max pressure, iterations.
+
+SI units throughout.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.spatial import cKDTree
+
+from geometry import surfaces as S
+from geometry.placement import gear_transform, pinion_transform
+
+from .contact import (ContactSurface, cell_average_matrix, interpolation_matrix, locate_on_surface,
+                      prepare_surface, solve_contact)
+from .elasticity import ClampedBody
+from .tooth_mesh import CLAMPED_GROUP, FLANK_NAME, MeshSpec, mesh_tooth, project_to_flank
+
+EZ = np.array([0.0, 0.0, 1.0])
+
+
+# ------------------------------------------------------------------ bodies
+def candidate_facets(vm, path_points, radius):
+    """Drive-flank facets whose centroid lies within ``radius`` of the contact path.
+
+    The flank continued beyond the exact sections (``drive_flank_extension`` of
+    geometry.occ, where the gear envelope has no solution) is included.
+    """
+    f = np.concatenate([vm.facets[g] for g in ("drive_flank", "drive_flank_extension") if g in vm.facets])
+    cen = vm.mesh.doflocs[:, vm.mesh.facets[:, f]].mean(axis=1)
+    P = np.asarray(path_points)
+    seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+    dense = [P[:1]]
+    for i, L in enumerate(seg):
+        n = max(1, int(np.ceil(L / (0.1 * radius))))
+        t = np.linspace(0, 1, n + 1)[1:, None]
+        dense.append(P[i] + t * (P[i + 1] - P[i]))
+    d, _ = cKDTree(np.vstack(dense)).query(cen.T)
+    return f[d < radius]
+
+
+def prepare_body(gp, which: str, path_points, spec: MeshSpec, E: float, nu: float,
+                 candidate_radius: float) -> dict:
+    """Mesh, clamp, factorise one member and compute its flank compliance (picklable dict).
+
+    Returns
+    -------
+    dict with ``which``, ``doflocs`` (3, n), ``t`` (10, ne) (skfem MeshTet2 arrays),
+    ``groups`` {name: P2 node indices}, ``fixed_nodes``, ``surface`` (table, nodes, X,
+    normals, G of the candidate nodes), ``quality`` and ``timing`` (s), ``n_dofs``.
+    """
+    t0 = time.perf_counter()
+    vm, quality = mesh_tooth(gp, which, path_points, spec)
+    t_mesh = time.perf_counter() - t0
+    fixed = vm.nodes[CLAMPED_GROUP[which]]
+    body = ClampedBody(vm.mesh, fixed, E, nu)
+    t_fact = time.perf_counter() - t0 - t_mesh
+    facets = candidate_facets(vm, path_points, candidate_radius)
+    name = FLANK_NAME[which]
+
+    def normal_fn(X):
+        _, n, _, _, d = project_to_flank(gp, name, X)
+        return n
+
+    surf = prepare_surface(body, facets, normal_fn=normal_fn)
+    t_infl = time.perf_counter() - t0 - t_mesh - t_fact
+    body.free_memory()
+    return dict(which=which, doflocs=vm.mesh.doflocs, t=vm.mesh.t, groups=vm.nodes,
+                fixed_nodes=fixed, n_dofs=vm.n_dofs, quality=quality,
+                surface=dict(table=surf.table, nodes=surf.nodes, X=surf.X, normals=surf.normals, G=surf.G),
+                timing=dict(mesh_s=t_mesh, assemble_factorise_s=t_fact, influence_s=t_infl,
+                            n_influence_solves=int(surf.nodes.size)))
+
+
+def restrict_surface(surface: dict, centre, radius) -> dict:
+    """The part of a candidate surface within ``radius`` of ``centre`` (body frame), G sliced."""
+    X, table = surface["X"], surface["table"]
+    cen = X[:, table[:, :3]].mean(axis=2)
+    keep = np.linalg.norm(cen - np.asarray(centre)[:, None], axis=0) < radius
+    sub = table[keep]
+    loc, inv = np.unique(sub, return_inverse=True)
+    return dict(table=inv.reshape(sub.shape), nodes=surface["nodes"][loc], X=X[:, loc],
+                normals=surface["normals"][:, loc], G=surface["G"][np.ix_(loc, loc)], local=loc)
+
+
+def _surface(d: dict) -> ContactSurface:
+    return ContactSurface(body=None, table=d["table"], nodes=d["nodes"], X=d["X"],
+                          normals=d["normals"], G=d["G"])
+
+
+# ------------------------------------------------------------------ analytic gaps
+def _line_surface(gp, name, R, t, Q, N, th0, u0, iters=12):
+    """Intersections of the lines Q + s N (fixed frame, Q (M, 3)) with a flank in body (R, t).
+
+    Newton on r(theta, u) - s n_b = q_b; returns body-frame points (M, 3), s (M,), outward
+    normals (M, 3), and theta, u.
+    """
+    q = (Q - t) @ R            # body frame: R^T (Q - t)
+    nb = R.T @ N
+    th = np.full(Q.shape[0], th0, float)
+    u = np.full(Q.shape[0], u0, float)
+    s = np.zeros(Q.shape[0])
+    for _ in range(iters):
+        r, n, rt, ru = S.flank_derivatives(gp, name, th, u)
+        res = r - s[:, None] * nb - q
+        J = np.stack([rt, ru, -np.broadcast_to(nb, rt.shape)], axis=2)  # (M, 3, 3)
+        step = np.linalg.solve(J, res[..., None])[..., 0]
+        step[:, :2] = np.clip(step[:, :2], -0.2, 0.2)
+        th, u, s = th - step[:, 0], u - step[:, 1], s - step[:, 2]
+        if np.nanmax(np.abs(res)) < 1e-13:
+            break
+    r, n = S.flank(gp, name, th, u)
+    return r, s, n, th, u
+
+
+def _inside_member(gp, which, r, margin=0.0):
+    """Body-frame points inside the face width and between root and tip radii."""
+    if which == "pinion":
+        fc, b, r_lo, r_hi = gp.face_centre1, gp.face_width1, gp.root_radius1, gp.tip_radius1 - gp.tip_chamfer1
+    else:
+        fc, b, r_lo, r_hi = gp.face_centre2, gp.face_width2, gp.root_radius2, gp.tip_radius2 - gp.tip_chamfer2
+    rad = np.hypot(r[:, 0], r[:, 1])
+    return (np.abs(r[:, 2] - fc) <= 0.5 * b - margin) & (rad >= r_lo) & (rad <= r_hi) & np.all(np.isfinite(r), 1)
+
+
+@dataclass
+class Grid:
+    uv: np.ndarray        # (2, M) cell centres in the tangent plane [m]
+    cell: tuple           # (du, dv)
+    sub: np.ndarray       # (2, M * n_sub^2) sub-point coordinates
+    n_sub: int
+
+
+def tangent_grid(half_a, half_b, spacing, n_sub=3) -> Grid:
+    """Square cells covering the ellipse (u/half_a)^2 + (v/half_b)^2 <= 1 (plus one cell)."""
+    na, nb = int(np.ceil(half_a / spacing)), int(np.ceil(half_b / spacing))
+    U, V = np.meshgrid(spacing * np.arange(-na, na + 1), spacing * np.arange(-nb, nb + 1), indexing="ij")
+    U, V = U.ravel(), V.ravel()
+    keep = (np.maximum(np.abs(U) - 0.5 * spacing, 0) / half_a) ** 2 + \
+           (np.maximum(np.abs(V) - 0.5 * spacing, 0) / half_b) ** 2 <= 1.0
+    U, V = U[keep], V[keep]
+    o = spacing * ((np.arange(n_sub) + 0.5) / n_sub - 0.5)
+    ou, ov = np.meshgrid(o, o, indexing="ij")
+    su = (U[:, None] + ou.ravel()[None]).ravel()
+    sv = (V[:, None] + ov.ravel()[None]).ravel()
+    return Grid(uv=np.stack([U, V]), cell=(spacing, spacing), sub=np.stack([su, sv]), n_sub=n_sub)
+
+
+# ------------------------------------------------------------------ one position
+def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, grid_scale=1.5,
+                 n_sub=3, force_hint=None, locate_tol=None):
+    """Contact problem (C, g0, m, areas, grid, loads maps) of one position."""
+    from geometry import tca
+    locate_tol = max(20e-6, 0.05 * spacing) if locate_tol is None else locate_tol
+    cs = tca.contact_states(gp, np.array([phi1]))
+    K, N = cs.point[0], cs.normal[0]
+    R_lever = float(cs.lever_arm1[0])
+    F_nom = abs(torque / R_lever) if force_hint is None else force_hint
+    hz = tca.hertz_ellipse(cs.kappa[:, 0], cs.kappa[:, 1], F_nom, E, nu)
+    a_h, b_h = float(np.ravel(hz["a"])[0]), float(np.ravel(hz["b"])[0])
+    e1, e2 = cs.directions[0, 0], cs.directions[0, 1]      # k_min (major axis a), k_max
+    e1 = e1 - (e1 @ N) * N
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(N, e1)
+    grid = tangent_grid(grid_scale * a_h, grid_scale * b_h, spacing, n_sub)
+    Q = K + grid.sub[0][:, None] * e1 + grid.sub[1][:, None] * e2
+    R1, t1 = pinion_transform(gp, phi1)
+    R2, t2 = gear_transform(gp, phi1, float(cs.transmission_error[0]))
+    th1, u1, th2, u2 = cs.params[0, :4]
+    x1, s1, n1, _, _ = _line_surface(gp, FLANK_NAME["pinion"], R1, t1, Q, N, th1, u1)
+    x2, s2, n2, _, _ = _line_surface(gp, FLANK_NAME["gear"], R2, t2, Q, N, th2, u2)
+    nsub2 = n_sub ** 2
+    ok = _inside_member(gp, "pinion", x1) & _inside_member(gp, "gear", x2) & np.isfinite(s1 + s2)
+    S1, S2 = _surface(surf1), _surface(surf2)
+    # the analytic point must lie on the meshed flank (not beyond the candidate band, nor on a
+    # flank extension where the envelope is not the built face)
+    far = np.zeros(len(ok), bool)
+    if ok.any():
+        far[ok] = (locate_on_surface(S1, x1[ok].T)[3] > locate_tol) | (locate_on_surface(S2, x2[ok].T)[3] > locate_tol)
+    ok &= ~far
+    # a cell is kept if all its sub-points lie on both members
+    cell_ok = ok.reshape(-1, nsub2).all(axis=1)
+    sel = np.repeat(cell_ok, nsub2)
+    x1, x2, s1, s2, n1, Qs = x1[sel], x2[sel], s1[sel], s2[sel], n1[sel], Q[sel]
+    uv = grid.uv[:, cell_ok]
+    M = uv.shape[1]
+    hz_d = dict(a_m=a_h, b_m=b_h, p0_Pa=float(np.ravel(hz["p0"])[0]),
+                approach_m=float(np.ravel(hz["approach"])[0]), F_N=F_nom)
+    if M == 0:
+        return dict(n_cells=0, n_cells_dropped=int((~cell_ok).sum()), R_lever=R_lever, hertz=hz_d, K=K, N=N)
+    Avg = cell_average_matrix(M, nsub2)
+    g0 = Avg @ (s2 - s1)
+    # cell area on the pinion flank: projected area / cos(N, n1)
+    cosang = np.abs(n1 @ (R1.T @ N))
+    area = Avg @ (spacing ** 2 / cosang)
+    X1f = x1 @ R1.T + t1
+    m = Avg @ (np.cross(X1f, N) @ EZ)           # lever arm of each point for the pinion rotation
+    np1 = np.broadcast_to(R1.T @ N, x1.shape).T
+    np2 = np.broadcast_to(R2.T @ (-N), x2.shape).T
+    W1s = interpolation_matrix(S1, x1.T, np1)
+    W2s = interpolation_matrix(S2, x2.T, np2)
+    W1, W2 = Avg @ W1s, Avg @ W2s
+    C = W1 @ (W1 @ S1.G).T + W2 @ (W2 @ S2.G).T
+    C = 0.5 * (C + C.T)
+    border = _border_cells(grid, cell_ok)
+    _, _, _, d1 = locate_on_surface(S1, x1.T)
+    _, _, _, d2 = locate_on_surface(S2, x2.T)
+    return dict(half_extent=(grid_scale * a_h, grid_scale * b_h),
+                locate_max_m=float(max(d1.max(initial=0.0), d2.max(initial=0.0))), locate_d=(d1, d2), x_body=(x1, x2), C=C, g0=g0, m=m, area=area, uv=uv, cell=grid.cell, W=(W1, W2), border=border,
+                K=K, N=N, e=(e1, e2), R_lever=R_lever, hertz=hz_d,
+                n_cells=M, n_cells_dropped=int((~cell_ok).sum()), kappa=cs.kappa[0], lever_arm_cells=m)
+
+
+def _border_cells(grid, cell_ok):
+    """Cells of the kept grid with a missing 4-neighbour (the grid edge, or a face edge)."""
+    uv = grid.uv
+    ds = grid.cell[0]
+    ij = np.round(uv / ds).astype(int)
+    keyset = set(map(tuple, ij[:, cell_ok].T))
+    out = []
+    for (i, j) in ij[:, cell_ok].T:
+        out.append(any((i + di, j + dj) not in keyset for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1))))
+    return np.array(out, bool)
+
+
+def solve_position(gp, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_grow=3) -> dict:
+    """Solve one position; grows the grid while the contact touches its border (not a face edge).
+
+    Returns a dict of floats and small arrays (picklable); see module docstring.
+    """
+    t0 = time.perf_counter()
+    scale = 1.5
+    for attempt in range(max_grow + 1):
+        cd = contact_data(gp, phi1, surf1, surf2, torque, E, nu, spacing, scale, n_sub)
+        if cd["n_cells"] == 0:
+            return _no_contact(phi1, cd, t0)
+        sol = solve_contact(cd["C"], cd["g0"], cd["m"], torque, cd["area"], cd["uv"], cd["cell"])
+        touching = bool(np.any(sol.active & cd["border"]))
+        # border cells at a face or tip edge are legitimate; grow only when the contact reaches
+        # the outer ellipse of the grid itself
+        uv = cd["uv"][:, sol.active]
+        ha, hb = cd["half_extent"]
+        reach = np.max(((np.abs(uv[0]) + spacing) / ha) ** 2 + ((np.abs(uv[1]) + spacing) / hb) ** 2)
+        if reach < 1.0 or attempt == max_grow:
+            break
+        scale *= 1.4
+    theta = sol.approach
+    R = cd["R_lever"]
+    delta = R * theta
+    F = sol.force_N
+    W1, W2 = cd["W"]
+    return dict(
+        phi_rad=float(phi1), rotation_rad=float(theta), delta_m=float(delta), F_N=float(F),
+        K_N_per_m=float(F / delta), torque_N_m=float(sol.load), lever_arm_m=float(R),
+        contact_area_m2=sol.area_m2, max_pressure_Pa=sol.max_pressure_Pa,
+        ellipse_a_m=sol.ellipse["a_m"], ellipse_b_m=sol.ellipse["b_m"],
+        pfit_a_m=sol.ellipse_pressure_fit["a_m"], pfit_b_m=sol.ellipse_pressure_fit["b_m"],
+        pfit_p0_Pa=sol.ellipse_pressure_fit["p0_Pa"],
+        iterations=int(sol.iterations), method=sol.method, n_active=int(sol.active.sum()),
+        n_cells=int(cd["n_cells"]), n_cells_dropped=cd["n_cells_dropped"],
+        contact_on_border=touching, grid_scale=scale,
+        hertz_a_m=cd["hertz"]["a_m"], hertz_b_m=cd["hertz"]["b_m"], hertz_p0_Pa=cd["hertz"]["p0_Pa"],
+        hertz_F_N=cd["hertz"]["F_N"],
+        contact_point_m=cd["K"], normal=cd["N"],
+        uv_m=cd["uv"], pressure_Pa=sol.pressure_Pa, active=sol.active,
+        # nodal normal loads on the candidate nodes (global node ids) for the field solves
+        loads_pinion=(surf1["nodes"], W1.T @ sol.lam_N, surf1["normals"]),
+        loads_gear=(surf2["nodes"], W2.T @ sol.lam_N, surf2["normals"]),
+        pressure_nodes_pinion=_nodal_pressure(W1, sol.lam_N, cd["area"], surf1["nodes"]),
+        pressure_nodes_gear=_nodal_pressure(W2, sol.lam_N, cd["area"], surf2["nodes"]),
+        locate_max_m=cd["locate_max_m"], solve_s=time.perf_counter() - t0)
+
+
+def _no_contact(phi1, cd, t0):
+    nan = float("nan")
+    e = np.zeros(0)
+    return dict(phi_rad=float(phi1), rotation_rad=nan, delta_m=nan, F_N=0.0, K_N_per_m=nan, torque_N_m=0.0,
+                lever_arm_m=cd["R_lever"], contact_area_m2=0.0, max_pressure_Pa=0.0, ellipse_a_m=0.0,
+                ellipse_b_m=0.0, pfit_a_m=0.0, pfit_b_m=0.0, pfit_p0_Pa=0.0, iterations=0, method="none",
+                n_active=0, n_cells=0, n_cells_dropped=cd["n_cells_dropped"], contact_on_border=False,
+                grid_scale=0.0, hertz_a_m=cd["hertz"]["a_m"], hertz_b_m=cd["hertz"]["b_m"],
+                hertz_p0_Pa=cd["hertz"]["p0_Pa"], hertz_F_N=cd["hertz"]["F_N"], contact_point_m=cd["K"],
+                normal=cd["N"], uv_m=np.zeros((2, 0)), pressure_Pa=e, active=e.astype(bool),
+                loads_pinion=(e.astype(int), e, np.zeros((3, 0))), loads_gear=(e.astype(int), e, np.zeros((3, 0))),
+                pressure_nodes_pinion=(e.astype(int), e), pressure_nodes_gear=(e.astype(int), e),
+                locate_max_m=0.0, solve_s=time.perf_counter() - t0)
+
+
+def _nodal_pressure(W, lam, area, nodes):
+    Wa = abs(W)
+    num = Wa.T @ lam
+    den = Wa.T @ area
+    p = np.where(den > 0, num / np.where(den > 0, den, 1.0), 0.0)
+    return nodes, p
+
+
+# ------------------------------------------------------------------ fields (VTU)
+def body_fields(body: dict, loads: list, E: float, nu: float) -> dict:
+    """Displacement (n_pos, n_nodes, 3) and element von Mises (n_pos, ne) for nodal loads.
+
+    ``loads``: per position (node ids, normal load magnitudes [N] pushing into the body,
+    outward node normals (3, n)). Refactorises the body once (the mesh arrays are cached).
+    """
+    from skfem import MeshTet2
+    from .elasticity import von_mises
+    mesh = MeshTet2(body["doflocs"], body["t"])
+    b = ClampedBody(mesh, body["fixed_nodes"], E, nu)
+    F = np.zeros((b.n_dofs, len(loads)))
+    for k, (nodes, f, normals) in enumerate(loads):
+        dofs = b.node_dofs[nodes]
+        for c in range(3):
+            np.add.at(F[:, k], dofs[:, c], -f * normals[c])
+    U = b.solve_loads(F)
+    disp = np.stack([U[b.node_dofs, k] for k in range(len(loads))]).astype(np.float32)
+    vm = np.stack([von_mises(b.basis, U[:, k], E, nu) for k in range(len(loads))]).astype(np.float32)
+    b.free_memory()
+    return dict(displacement_m=disp, von_mises_Pa=vm)
