@@ -27,6 +27,7 @@ GROUPS = ("drive_flank", "coast_flank", "tip", "root", "bore", "rim", "sides", "
 def _add_wire(occ, sec, k, order):
     """Curves of station k as one closed wire; returns the wire tag."""
     seg, cen = sec["segments"], sec["arc_centres"]
+    extrapolated = bool(np.any(sec.get("extrapolated", False)))
     # junction points shared by consecutive segments
     first = {nm: seg[nm][k, 0] for nm in order}
     junction = {}
@@ -39,6 +40,8 @@ def _add_wire(occ, sec, k, order):
         p1 = junction[order[(i + 1) % len(order)]]
         kind = _solids.KINDS[nm]
         pts = seg[nm][k]
+        if extrapolated and kind in ("arc0", "arc"):
+            kind = "spline"          # continued shapes: arc end points need not be equidistant
         if kind in ("arc0", "arc"):
             c = cen[nm][k]
             pc = occ.addPoint(float(c[0]), float(c[1]), float(c[2]))
@@ -62,6 +65,7 @@ def _classify(gmsh, sec, surfaces, tol_end):
     tree = cKDTree(np.concatenate(pts))
     lab = np.concatenate(lab)
     z0, z1 = sec["z"][0], sec["z"][-1]
+    ez0, ez1 = sec.get("exact_z_range", (z0, z1))
     out = {}
     g = np.linspace(0.2, 0.8, 4)
     for s in surfaces:
@@ -73,12 +77,15 @@ def _classify(gmsh, sec, surfaces, tol_end):
             continue
         _, idx = tree.query(X)
         j = np.bincount(lab[idx], minlength=len(order)).argmax()
-        out[s] = (sec["names"][order[j]], order[j])
+        name = sec["names"][order[j]]
+        if name.endswith("_flank") and (np.all(X[:, 2] > ez1 - tol_end) or np.all(X[:, 2] < ez0 + tol_end)):
+            name += "_extension"          # flank continued along the helix beyond the exact stations
+        out[s] = (name, order[j])
     return out
 
 
 def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile: int = 25,
-              sections: dict | None = None) -> dict:
+              sections: dict | None = None, split_blocks: bool = False, max_degree: int = -1) -> dict:
     """Build the tooth sector as one OCC volume in the current (initialised) gmsh model.
 
     The caller owns gmsh (``gmsh.initialize()`` and ``gmsh.model.add(...)`` done); the model
@@ -89,25 +96,45 @@ def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile:
     dict
         ``volume``: tag of the (single) volume; ``surfaces``: {group: [surface tags]} with the
         groups drive_flank, coast_flank, tip (tip + chamfers), root (root + fillets), bore
-        (pinion) or rim (gear), sides, ends; ``segments``: {section segment: [surface tags]};
+        (pinion) or rim (gear), sides, ends, and drive_flank_extension / coast_flank_extension
+        (flank faces of stations extrapolated along the helix, not on the analytic surface;
+        empty unless ``sections["extrapolated"]`` has True entries); ``segments``: {section segment: [surface tags]};
         ``sections``: the section dict used.
     """
     import gmsh
     sec = sections if sections is not None else _solids.tooth_sections(gp, which, n_sections, n_profile)
     occ = gmsh.model.occ
     order = sec["order"]
-    wires = [_add_wire(occ, sec, k, order) for k in range(len(sec["z"]))]
-    out = occ.addThruSections(wires, makeSolid=True, makeRuled=False)
+    K = len(sec["z"])
+    ext = np.asarray(sec.get("extrapolated", np.zeros(K, bool)))
+    # one loft per block (extrapolated end / complete stations / extrapolated end), so that the
+    # slope jump at the block junction does not make the interpolating loft ring; then fused
+    cuts = [0] + [k for k in range(1, K) if ext[k] != ext[k - 1]] + [K]
+    if not split_blocks:
+        cuts = [0, K]
+    blocks = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        lo_k = a - 1 if (a > 0 and ext[a]) else a          # extrapolated blocks start at the junction
+        hi_k = b if (b < K and ext[b - 1] is not None and ext[b]) else b - 1
+        blocks.append((lo_k, min(hi_k, K - 1)))
+    vols = []
+    for a, b in blocks:
+        wires = [_add_wire(occ, sec, k, order) for k in range(a, b + 1)]
+        out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
+        vols += [t for d, t in out if d == 3]
+    if len(vols) > 1:
+        out, _ = occ.fuse([(3, vols[0])], [(3, v) for v in vols[1:]])
+        vols = [t for d, t in out if d == 3]
     occ.synchronize()
-    vols = [t for d, t in out if d == 3]
     if len(vols) != 1:
-        raise GeometryError(f"{which}: addThruSections gave {len(vols)} volumes, expected 1")
+        raise GeometryError(f"{which}: the loft gave {len(vols)} volumes, expected 1")
     vol = vols[0]
     # drop the construction curves/points not used by the volume
     _, surf = gmsh.model.getAdjacencies(3, vol)
     cls = _classify(gmsh, sec, [int(s) for s in surf], tol_end=1e-7)
     groups = {g: [] for g in ("drive_flank", "coast_flank", "tip", "root",
-                              "bore" if which == "pinion" else "rim", "sides", "ends")}
+                              "bore" if which == "pinion" else "rim", "sides", "ends",
+                              "drive_flank_extension", "coast_flank_extension")}
     segs = {nm: [] for nm in order}
     for s, (g, nm) in cls.items():
         groups[g].append(s)
@@ -124,31 +151,51 @@ def occ_mass(vol: int) -> float:
 
 def flank_deviation(gp: GearPairGeometry, which: str, built: dict, flank: str = "drive_flank",
                     n_check: int | None = None) -> dict:
-    """Distance between the OCC flank face and exact flank points halfway between the stations.
+    """Distance between the OCC solid and exact flank points halfway between the stations.
 
     The exact points come from the sections at 2 n - 1 stations (the odd ones are midway
     between the lofted stations, where the loft interpolation error is largest); only points
-    on the exact part of the flank (not the relief) are used.
+    on the exact part of the flank are used (not the relief, not extrapolated stations).
+    Distances are to the flank face and its neighbours (fillet, chamfer): the face boundary
+    between the lofted stations is itself interpolated, so an exact end point midway can lie
+    just across it on the tangent fillet / chamfer face.
 
-    Returns dict with max_m, rms_m, n (points), and the points' distances ``d`` [m].
+    Returns dict with max_m, rms_m, n (points), the distances ``d`` [m], and
+    ``max_interior_m`` over the points off the two profile ends, measured to the flank face only.
     """
     import gmsh
     sec = built["sections"]
     K = len(sec["z"])
-    fine = _solids.tooth_sections(gp, which, 2 * K - 1, len(sec["segments"]["flank_lo"][0]))
+    fine = _solids.tooth_sections(gp, which, 2 * K - 1, len(sec["segments"]["flank_lo"][0]),
+                                  fillet=sec["radii"]["fillet"], root_mode=sec["root_mode"])
     side = sec["drive_side"] if flank == "drive_flank" else ("lo" if sec["drive_side"] == "hi" else "hi")
     nm = "flank_" + side
     P = fine["segments"][nm][1::2]
-    ex = fine["exact"][nm][1::2]
-    X = P[ex]
+    ex = fine["exact"][nm][1::2].copy()
+    z0, z1 = sec.get("exact_z_range", (sec["z"][0], sec["z"][-1]))
+    zm = fine["z"][1::2]
+    ex &= ((zm > z0) & (zm < z1))[:, None]         # between two complete (exact) stations
+    interior = np.zeros_like(ex)
+    interior[:, 1:-1] = True
+    X, inner = P[ex], interior[ex]
     if n_check is not None and len(X) > n_check:
-        X = X[np.linspace(0, len(X) - 1, n_check).astype(int)]
-    tags = built["surfaces"][flank]
-    d = np.full(len(X), np.inf)
-    for t in tags:
-        Y = np.asarray(gmsh.model.getClosestPoint(2, t, X.ravel())[0]).reshape(-1, 3)
-        d = np.minimum(d, np.linalg.norm(Y - X, axis=-1))
-    return {"max_m": float(d.max()), "rms_m": float(np.sqrt(np.mean(d ** 2))), "n": int(len(d)), "d": d}
+        pick = np.linspace(0, len(X) - 1, n_check).astype(int)
+        X, inner = X[pick], inner[pick]
+    if len(X) == 0:
+        raise GeometryError(f"{which}: no exact {flank} points to check")
+    own = built["surfaces"][flank]
+    near = [built["segments"][s][0] for s in ("fillet_" + side, "chamfer_" + side) if built["segments"].get(s)]
+
+    def dist(tags, Q):
+        d = np.full(len(Q), np.inf)
+        for t in tags:
+            Y = np.asarray(gmsh.model.getClosestPoint(2, t, Q.ravel())[0]).reshape(-1, 3)
+            d = np.minimum(d, np.linalg.norm(Y - Q, axis=-1))
+        return d
+    d_own = dist(own, X)
+    d = np.minimum(d_own, dist(near, X))
+    return {"max_m": float(d.max()), "rms_m": float(np.sqrt(np.mean(d ** 2))), "n": int(len(d)), "d": d,
+            "max_interior_m": float(d_own[inner].max()) if inner.any() else float("nan")}
 
 
 def export(gp: GearPairGeometry, which: str, path, n_sections: int = 33, n_profile: int = 25) -> Path:

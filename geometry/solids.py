@@ -289,6 +289,20 @@ class _Flank:
         nT = np.where(beyond[..., None], self.nT_s[:, None], nT)
         return xy.reshape(shp + (2,)), nT.reshape(shp + (2,))
 
+    def covers(self, r):
+        """Per station: the exact part of the curve reaches radius r (from both sides)."""
+        rad = np.where(self.exact, self.rad, np.nan)
+        with np.errstate(invalid="ignore"):
+            return (np.nanmin(rad, axis=1) <= r) & (np.nanmax(rad, axis=1) >= r)
+
+    def subset(self, idx):
+        """The same curve at the stations idx only."""
+        new = object.__new__(_Flank)
+        new.__dict__.update(self.__dict__)
+        for k in ("z", "theta", "xy", "nT", "rad", "exact", "j_ext", "u_ext", "xy_s", "dxy_s", "nT_s"):
+            setattr(new, k, getattr(self, k)[idx])
+        return new
+
     def is_exact(self, uq):
         """True where uq (K, ...) lies on the exact part of the curve."""
         uq = np.asarray(uq, float)
@@ -463,7 +477,8 @@ def station_positions(gp, which, n_sections):
 
 
 def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile: int = 25,
-                   u_span: float = 1.4, du: float = 0.01) -> dict:
+                   u_span: float = 1.4, du: float = 0.01, fillet: float | None = None,
+                   root_mode: str | None = None) -> dict:
     """Exact transverse sections of one tooth with its body sector.
 
     Parameters
@@ -477,6 +492,9 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
     u_span, du : float
         Profile-parameter window |u| <= u_span [rad] and grid step searched for the
         fillet tangency / chamfer start (then refined exactly).
+    fillet, root_mode : optional
+        Force the fillet radius [m] and the root mode ('circle' / 'boundary') instead of the
+        automatic choice (used to compare two samplings of the same solid).
 
     Returns
     -------
@@ -487,20 +505,118 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
         ``loop`` (K, N, 3) the closed section polylines (no repeated point), counter-clockwise
         about +z; ``drive_side`` 'hi' or 'lo'; ``names`` {segment: surface group};
         ``trimmed`` (K, 2) bool, flank (lo, hi) trimmed below the chamfer start;
-        ``radii`` dict (r_in, r_root, r_tip, fillet, chamfer); ``which``.
+        ``exact`` {flank_lo/flank_hi: (K, n_profile) bool} points on the analytic surface;
+        ``relief`` (K, 2) bool, flank continued by its straight relief toward the root;
+        ``extrapolated`` (K,) bool, station copied from the nearest complete station along the
+        tooth helix because the flanks do not reach mid-depth there (crossed-axes gear, one face
+        end); ``exact_z_range`` (z_min, z_max) of the complete stations;
+        ``radii`` dict (r_in, r_root, r_tip, fillet, chamfer); ``which``; ``root_mode``
+        'circle' (fillet to the root circle) or 'boundary' (V-bottomed space: fillet to the
+        sector side).
     """
     md = member_data(gp, which)
     zt, r_tip, r_root, r_in = md["z"], md["r_tip"], md["r_root"], md["r_in"]
     if r_in <= 0:
         raise GeometryError(f"{which}: inner radius (bore_radius1 / rim_thickness2) must be set for a solid")
     mn = gp.normal_module
-    fillet = max(md["fillet"], 0.05 * mn)
+    fillet = max(md["fillet"], 0.05 * mn) if fillet is None else float(fillet)
     chamfer = max(md["chamfer"], 0.02 * mn)
     tip_sign = md["tip_sign"]
+    opts = dict(force_fillet=fillet if root_mode is not None else None, root_mode=root_mode)
     z = station_positions(gp, which, n_sections)
     u = np.round(np.arange(-u_span, u_span + 0.5 * du, du), 12)
     drive = _Flank(gp, md["drive"], z, u, tip_sign)
     coast = _Flank(gp, md["coast"], z, u, tip_sign)
+    r_mid = 0.5 * (r_root + r_tip)
+    complete = drive.covers(r_mid) & coast.covers(r_mid)
+    if complete.all():
+        s = _sections_at(gp, which, md, drive, coast, n_profile, fillet, chamfer, **opts)
+        s["extrapolated"] = np.zeros(len(z), bool)
+        s["exact_z_range"] = (float(z[0]), float(z[-1]))
+        return s
+    idx = np.flatnonzero(complete)
+    if len(idx) < 3 or np.any(np.diff(idx) != 1):
+        raise GeometryError(f"{which}: the flanks reach mid-depth {r_mid:.6g} m only at {len(idx)} of {len(z)} "
+                            "stations, not in one block of at least 3")
+    s = _sections_at(gp, which, md, drive.subset(idx), coast.subset(idx), n_profile, fillet, chamfer, **opts)
+    return _extend_helically(s, z, idx)
+
+
+def _extend_helically(s, z, idx):
+    """Fill the stations outside idx from the nearest complete section screwed along the helix.
+
+    The section shape is continued C1: with the rate of change D of the (de-rotated) shape at
+    the block end, the shape at distance t beyond it is P_end + D lam (1 - exp(-t / lam)),
+    lam = 2 station spacings, i.e. it freezes smoothly (a slope jump would make the smooth
+    loft ring into the exact part of the flank).
+    """
+    K = len(z)
+    cz = s["centre_angle"]
+    zc = s["z"]
+    n = len(zc)
+    lam = 2.0 * (zc[1] - zc[0])
+
+    def rot_xy(P, a):
+        a = np.asarray(a, float)
+        shp = a.shape + (1,) * (P.ndim - 1 - a.ndim)
+        c, sn = np.cos(a).reshape(shp), np.sin(a).reshape(shp)
+        Q = P.copy()
+        Q[..., 0] = c * P[..., 0] - sn * P[..., 1]
+        Q[..., 1] = sn * P[..., 0] + c * P[..., 1]
+        return Q
+
+    ends = {}
+    for side, (ke, kp) in (("lo", (0, 1)), ("hi", (n - 1, n - 2))):
+        slope = (cz[ke] - cz[kp]) / (zc[ke] - zc[kp])
+        ends[side] = (ke, kp, slope)
+
+    def move(P):
+        out = np.empty((K,) + P.shape[1:])
+        out[idx] = P
+        for k in range(K):
+            if k in idx:
+                continue
+            side = "lo" if k < idx[0] else "hi"
+            ke, kp, slope = ends[side]
+            dzp = zc[kp] - zc[ke]
+            D = (rot_xy(P[kp], -slope * dzp) - P[ke]) / dzp          # shape rate at the end (end frame)
+            t = z[k] - zc[ke]
+            ta = abs(t)
+            Q = P[ke] + D * np.sign(t) * lam * (1.0 - math.exp(-ta / lam))
+            Q = rot_xy(Q, slope * t)
+            Q[..., 2] = z[k]
+            out[k] = Q
+        return out
+
+    out = dict(s)
+    src_k = np.clip(np.arange(K) - idx[0], 0, n - 1)
+    out["z"] = z
+    out["segments"] = {k: move(v) for k, v in s["segments"].items()}
+    out["arc_centres"] = {k: move(v[:, None, :])[:, 0] for k, v in s["arc_centres"].items()}
+    out["loop"] = move(s["loop"])
+    ca = np.empty(K)
+    ca[idx] = cz
+    for k in range(K):
+        if k not in idx:
+            ke, _, slope = ends["lo" if k < idx[0] else "hi"]
+            ca[k] = cz[ke] + slope * (z[k] - zc[ke])
+    out["centre_angle"] = ca
+    ext = np.ones(K, bool)
+    ext[idx] = False
+    out["exact"] = {k: v[src_k] & ~ext[:, None] for k, v in s["exact"].items()}
+    out["trimmed"], out["relief"] = s["trimmed"][src_k], s["relief"][src_k]
+    out["u_limits"] = {k: tuple(np.where(ext, np.nan, a[src_k]) for a in v) for k, v in s["u_limits"].items()}
+    out["extrapolated"] = ext
+    out["exact_z_range"] = (float(zc[0]), float(zc[-1]))
+    return out
+
+
+def _sections_at(gp, which, md, drive, coast, n_profile, fillet, chamfer, force_fillet=None, root_mode=None):
+    """Sections at the stations of the two flank curves (all complete): see tooth_sections."""
+    zt, r_tip, r_root, r_in = md["z"], md["r_tip"], md["r_root"], md["r_in"]
+    tip_sign = md["tip_sign"]
+    mn = gp.normal_module
+    z = drive.z
     r_mid = 0.5 * (r_root + r_tip)
     a_d, nt_d = _angle_at_radius(drive, r_mid, tip_sign)
     a_c, _ = _angle_at_radius(coast, r_mid, tip_sign)
@@ -527,8 +643,11 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
         raise GeometryError(f"{which}: tooth angular width at mid-depth {np.degrees(width).min():.3f} deg is not "
                             f"inside (0, {math.degrees(pitch):.3f}) deg")
     c = a_lo + 0.5 * width
+    forced = root_mode
     root_mode = "circle"
     try:
+        if forced == "boundary":
+            raise GeometryError("boundary mode forced")
         S_lo = _flank_side(lo, tip_sign, r_root, r_tip, fillet, chamfer, n_profile, +1.0)
         S_hi = _flank_side(hi, tip_sign, r_root, r_tip, fillet, chamfer, n_profile, -1.0)
         ok = (np.all(_wrap(_polar(S_lo["root_point"]) - (c - pitch / 2)) > 0)
@@ -538,7 +657,20 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
     if not ok:
         # V-bottomed space: the flanks of a space meet above root circle + fillet, so the
         # fillet is made tangent to the flank and to the half-pitch sector boundary instead
+        # (its radius is reduced where the space is narrower than 2 fillet radii at the contact
+        # curve, so that the tangency stays below u = 0)
         root_mode = "boundary"
+        j0 = int(np.argmin(np.abs(lo.u)))
+        bounds = []
+        for fl, tc, bnd in ((lo, 1.0, c - pitch / 2), (hi, -1.0, c + pitch / 2)):
+            m_b = tc * np.stack([-np.sin(bnd), np.cos(bnd)], -1)
+            dist = np.sum(fl.xy[:, j0] * m_b, -1)
+            bounds.append(dist / (1.0 - np.sum(fl.nT[:, j0] * m_b, -1)))
+        f_max = 0.5 * float(np.min(bounds))
+        if not f_max > 0.01 * mn:
+            raise GeometryError(f"{which}: the tooth space at the contact curve is only {2 * f_max:.3e} m wide "
+                                "(a flank crosses the half-pitch sector boundary)")
+        fillet = min(fillet, f_max) if force_fillet is None else force_fillet
         S_lo = _flank_side(lo, tip_sign, r_root, r_tip, fillet, chamfer, n_profile, +1.0, boundary=c - pitch / 2)
         S_hi = _flank_side(hi, tip_sign, r_root, r_tip, fillet, chamfer, n_profile, -1.0, boundary=c + pitch / 2)
 

@@ -38,8 +38,7 @@ CASES = {
     "p1-gear": (params.p1, "gear"),
     "hx2-gear": (_feasible_hx2, "gear"),
 }
-KNOWN_BAD = {"hx2-gear": "crossed-axes gear envelope does not give a closed section over the whole face "
-                         "(drive/coast flanks cross at mid-depth near one face end); see docs/solids.md"}
+KNOWN_BAD = {}
 
 
 def _case(key):
@@ -98,7 +97,7 @@ def test_pinion_sections_are_a_helicoid():
     assert np.abs(np.angle(np.exp(1j * (s["centre_angle"] - expect)))).max() < 1e-9
 
 
-@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear"])
+@pytest.mark.parametrize("key", list(CASES))
 def test_section_topology(key):
     s = sections(key)
     gp, which = _case(key)
@@ -125,7 +124,7 @@ def test_pointed_pinion_is_rejected():
 
 
 # ---------------------------------------------------------------- trimesh
-@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear", "hx2-gear"])
+@pytest.mark.parametrize("key", list(CASES))
 def test_trimesh_closed_and_volume(key):
     s = sections(key, 65)
     gp, which = _case(key)
@@ -139,7 +138,7 @@ def test_trimesh_closed_and_volume(key):
 
 
 # ---------------------------------------------------------------- OCC
-@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear"])
+@pytest.mark.parametrize("key", list(CASES))
 def test_occ_single_volume_groups_and_mass(key, gmsh_session):
     b = built(key, gmsh_session)
     assert len(gmsh.model.getEntities(3)) == 1
@@ -178,7 +177,7 @@ def _closest_on_surface(gp, name, X, th0, u0, iters=30):
     return np.linalg.norm(r - X, axis=-1), u
 
 
-@pytest.mark.parametrize("key", ["hx2-pinion", "p1-gear"])
+@pytest.mark.parametrize("key", ["hx2-pinion", "p1-gear", "hx2-gear"])
 def test_occ_drive_flank_on_analytic_surface(key, gmsh_session):
     """Points of the OCC drive-flank face lie on the analytic surface (< 2 um)."""
     gp, which = _case(key)
@@ -189,6 +188,11 @@ def test_occ_drive_flank_on_analytic_surface(key, gmsh_session):
     g = np.linspace(0.03, 0.97, 9)
     U, V = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]), indexing="ij")
     X = np.asarray(gmsh.model.getValue(2, tag, np.stack([U.ravel(), V.ravel()], -1).ravel())).reshape(-1, 3)
+    # only the exact stations (not the helical continuation at a crossed-axes gear face end)
+    z0, z1 = s["exact_z_range"]
+    h = s["z"][1] - s["z"][0]
+    X = X[(X[:, 2] > z0 + h) & (X[:, 2] < z1 - h)]
+    assert len(X) > 20
     name = solids.member_data(gp, which)["drive"]
     # starting guesses from a coarse grid of the analytic surface
     tg, ug = np.meshgrid(np.linspace(-4, 4, 161), np.linspace(-1.2, 1.2, 49), indexing="ij")
@@ -204,7 +208,7 @@ def test_occ_drive_flank_on_analytic_surface(key, gmsh_session):
         assert np.nanmedian(d) < 2e-6
 
 
-@pytest.mark.parametrize("key", ["hx2-pinion", "p1-pinion", "p1-gear"])
+@pytest.mark.parametrize("key", list(CASES))
 def test_occ_flank_deviation_midway(key, gmsh_session):
     gp, which = _case(key)
     b = built(key, gmsh_session)
