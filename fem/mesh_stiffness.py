@@ -47,10 +47,9 @@ EZ = np.array([0.0, 0.0, 1.0])
 def candidate_facets(vm, path_points, radius):
     """Drive-flank facets whose centroid lies within ``radius`` of the contact path.
 
-    The flank continued beyond the exact sections (``drive_flank_extension`` of
-    geometry.occ, where the gear envelope has no solution) is included.
+    The contact flank is found geometrically (fem.tooth_mesh.attach_contact_flank).
     """
-    f = np.concatenate([vm.facets[g] for g in ("drive_flank", "drive_flank_extension") if g in vm.facets])
+    f = vm.facets["contact_flank"]
     cen = vm.mesh.doflocs[:, vm.mesh.facets[:, f]].mean(axis=1)
     P = np.asarray(path_points)
     seg = np.linalg.norm(np.diff(P, axis=0), axis=1)

@@ -117,28 +117,49 @@ def mesh_tooth(gp, which: str, path_points: np.ndarray, spec: MeshSpec) -> tuple
         info["volume_occ_m3"] = float(gmsh.model.occ.getMass(3, out["volume"]))
 
     size = path_size_field(path_points, spec.h_contact, spec.h_max, spec.band, spec.growth)
-    name = FLANK_NAME[which]
-    proj_report = {}
-
-    def projector(X):
-        # nodes on the exact part of the flank move by the loft error (~1 um); nodes of a
-        # trimmed relief (gear tip) are farther from the analytic surface and stay
-        Y, _, _, _, d = project_to_flank(gp, name, X)
-        ok = d < PROJECT_TOL
-        proj_report["max_move_m"] = float(np.max(d[ok])) if ok.any() else 0.0
-        proj_report["not_projected"] = int((~ok).sum())
-        Y[:, ~ok] = X[:, ~ok]
-        return Y
-
-    vm = mesh_volume(build, size, order=spec.order, projectors={"drive_flank": projector},
-                     high_order_optimize=2)
+    vm = mesh_volume(build, size, order=spec.order, high_order_optimize=2)
+    report = attach_contact_flank(gp, which, vm, path_points, spec.band + 2 * spec.h_max)
     vm.quality.update(info)
-    vm.quality["projection_max_move_m"] = proj_report.get("max_move_m", 0.0)
-    vm.quality["flank_nodes_not_projected"] = proj_report.get("not_projected", 0)
+    vm.quality.update(report)
     vm.quality["n_nodes"] = vm.n_nodes
     vm.quality["n_dofs"] = vm.n_dofs
     vm.quality["mesh_s"] = time.perf_counter() - t0
     return vm, vm.quality
+
+
+def attach_contact_flank(gp, which, vm: VolumeMesh, path_points, radius) -> dict:
+    """Find the boundary facets on the analytic drive flank near the path, project their nodes.
+
+    Does not rely on the solid's face names: a boundary facet belongs to the contact flank
+    when all six of its P2 nodes lie within PROJECT_TOL of the analytic drive flank (the
+    loft error is ~1 um; a trimmed relief or flank extension is farther). Those nodes are
+    moved onto the analytic surface; the facets become ``vm.facets['contact_flank']`` and
+    their nodes ``vm.nodes['contact_flank']``.
+    """
+    from skfem import MeshTet2
+    from .mesh import facet_node_table
+    mesh = vm.mesh
+    bf = mesh.boundary_facets()
+    X = mesh.doflocs
+    cen = X[:, mesh.facets[:, bf]].mean(axis=1)
+    d, _ = cKDTree(np.asarray(path_points)).query(cen.T)
+    bf = bf[d < radius]
+    table = facet_node_table(mesh, bf)
+    nodes, inv = np.unique(table, return_inverse=True)
+    Y, _, _, _, dist = project_to_flank(gp, FLANK_NAME[which], X[:, nodes])
+    on = dist < PROJECT_TOL
+    fac_on = on[inv.reshape(table.shape)].all(axis=1)
+    keep_nodes = np.unique(table[fac_on])
+    pos = np.searchsorted(nodes, keep_nodes)
+    doflocs = X.copy()
+    doflocs[:, keep_nodes] = Y[:, pos]
+    vm.mesh = MeshTet2(doflocs, mesh.t)
+    vm.facets["contact_flank"] = bf[fac_on]
+    vm.nodes["contact_flank"] = keep_nodes
+    named = set(vm.facets.get("drive_flank", np.zeros(0, int)).tolist())
+    return {"projection_max_move_m": float(dist[pos].max()) if pos.size else 0.0,
+            "contact_flank_facets": int(fac_on.sum()),
+            "contact_flank_named_drive_fraction": float(np.mean([f in named for f in bf[fac_on]])) if fac_on.any() else 0.0}
 
 
 def estimate_dofs(gp, which, spec: MeshSpec, path_length: float) -> int:

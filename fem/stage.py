@@ -1,0 +1,272 @@
+"""Stage 'stiffness': single-pair mesh stiffness K = F / delta at the FE positions.
+
+Items (each cached on its own, so an interrupted run resumes):
+1-2. ``body-pinion``, ``body-gear``: mesh, clamp (pinion bore on the rigid hub, gear rim),
+     factorise, influence solves for the candidate flank nodes along the whole path;
+3.   ``pos-NNN``: one contact solve per position (rigid placement, analytic gaps, torque);
+4-5. ``fields-pinion``, ``fields-gear``: displacement / von Mises of every position (VTU).
+
+See fem/mesh_stiffness.py for the formulation and docs/fem.md for its validation.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import os
+
+import numpy as np
+
+from design.errors import DesignError
+from runner.atomic import write_json
+
+from . import mesh_stiffness as MS
+from .tooth_mesh import MeshSpec, contact_path_body, estimate_dofs, mesh_spec
+
+#: PARDISO factor memory per DOF of a P2 tooth mesh [bytes] (notes: 67k DOFs 1.4 GB, 238k 6.0 GB)
+PARDISO_BYTES_PER_DOF = 25e3
+GRID_SPACING_FACTOR = 0.5     # contact grid cell / element size on the path
+N_SUB = 3                     # sub-points per cell side
+N_PATH = 65
+
+
+# ------------------------------------------------------------------ setup
+def _pair(design, tca_result=None):
+    from geometry.params import GearPairGeometry
+    if tca_result is not None:
+        g = dict(tca_result["geometry"])
+        return GearPairGeometry(**g)
+    from geometry.from_design import pair_geometry
+    return pair_geometry(design)
+
+
+def _path_and_spec(design, gp, phi_fe):
+    from geometry import tca
+    phi = np.linspace(float(np.min(phi_fe)), float(np.max(phi_fe)), N_PATH)
+    cs = tca.contact_states(gp, phi, strict=False)
+    R = float(np.nanmean(cs.lever_arm1))
+    F = abs(design.load.torque_pinion_N_m / R)
+    hz = tca.hertz_ellipse(cs.kappa[:, 0], cs.kappa[:, 1], F, design.material.youngs_modulus_Pa,
+                           design.material.poisson_ratio)
+    a, b = np.asarray(hz["a"]), np.asarray(hz["b"])
+    spec = mesh_spec(design.mesh, a, b)
+    paths = {w: contact_path_body(gp, w, phi) for w in ("pinion", "gear")}
+    return phi, paths, spec, a, b, F
+
+
+def _fe_positions(design, gp, tca_result=None):
+    if tca_result is not None and "fe_positions_rad" in tca_result:
+        return np.asarray(tca_result["fe_positions_rad"], float)
+    from geometry import tca
+    return tca.fe_positions(gp, design.fe.positions, design.fe.engagement_rad)
+
+
+def memory_estimate(dofs: int) -> float:
+    """PARDISO factor memory [bytes] for a P2 tooth mesh of ``dofs`` unknowns (measured rate)."""
+    return PARDISO_BYTES_PER_DOF * dofs
+
+
+def _available_ram() -> float:
+    try:
+        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover
+        return 8e9
+
+
+def preflight(design):
+    """Refuse [mesh] / [fe] input that cannot work, before any meshing."""
+    problems = []
+    m, fe = design.mesh, design.fe
+    if m.element_order != 2:
+        problems.append(f"[mesh] element_order = {m.element_order}: only 2 (curved P2 tetrahedra) is supported; "
+                        "P1 contact stiffness stalls several per cent too stiff (docs/fem.md)")
+    try:
+        gp = _pair(design)
+        phi_fe = _fe_positions(design, gp)
+        _, paths, spec, a, b, _ = _path_and_spec(design, gp, phi_fe)
+    except DesignError:
+        raise
+    except Exception as exc:  # geometry problems are the tca stage's to report in detail
+        raise DesignError(design.path, [f"[gear]/[fe]: the contact analysis needed to size the mesh failed: {exc}"]) from None
+    if spec.h_contact > m.size_max_m:
+        problems.append(f"[mesh] contact_size_factor = {m.contact_size_factor:g} gives a contact element size "
+                        f"{spec.h_contact * 1e3:.3f} mm larger than size_max_mm = {m.size_max_m * 1e3:g}; "
+                        f"allowed contact_size_factor <= {m.size_max_m / float(np.min(b)):.3f}")
+    total = 0
+    for w in ("pinion", "gear"):
+        P = paths[w]
+        L = float(np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1)))
+        n = estimate_dofs(gp, w, spec, L)
+        total = max(total, n)
+        if n > fe.max_dofs:
+            problems.append(f"[mesh] sizes give about {n:,} DOFs for the {w} (h = {spec.h_contact * 1e3:.3f} mm on the "
+                            f"path), more than [fe] max_dofs = {fe.max_dofs:,}; raise contact_size_factor or "
+                            f"size_max_mm, or max_dofs")
+    need = memory_estimate(total)
+    avail = _available_ram()
+    if need > 0.8 * avail:
+        problems.append(f"[mesh] the largest tooth mesh (about {total:,} DOFs) needs about {need / 1e9:.1f} GB for its "
+                        f"factorisation; {avail / 1e9:.1f} GB are available; raise contact_size_factor or size_max_mm")
+    if problems:
+        raise DesignError(design.path, problems)
+
+
+# ------------------------------------------------------------------ items (top-level, picklable)
+def body_item(args: dict) -> dict:
+    """Item 'body-<member>': mesh + factorisation + flank influence solves."""
+    return MS.prepare_body(args["gp"], args["which"], args["path"], args["spec"], args["E"], args["nu"],
+                           args["candidate_radius"])
+
+
+def position_item(args: dict) -> dict:
+    """Item 'pos-NNN': one contact solve."""
+    return MS.solve_position(args["gp"], args["phi"], args["s1"], args["s2"], args["torque"], args["E"],
+                             args["nu"], args["spacing"], n_sub=N_SUB)
+
+
+def fields_item(args: dict) -> dict:
+    """Item 'fields-<member>': displacement and von Mises of every position."""
+    return MS.body_fields(args["body"], args["loads"], args["E"], args["nu"])
+
+
+def compute(design, inputs, ctx):
+    tca_r = inputs.get("tca")
+    gp = _pair(design, tca_r)
+    phi_fe = _fe_positions(design, gp, tca_r)
+    E, nu = design.material.youngs_modulus_Pa, design.material.poisson_ratio
+    T = design.load.torque_pinion_N_m
+    _, paths, spec, a, b, F_nom = _path_and_spec(design, gp, phi_fe)
+    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
+    ctx.log(f"h on the path {spec.h_contact * 1e3:.3f} mm, band {spec.band * 1e3:.2f} mm, "
+            f"{len(phi_fe)} positions, nominal force {F_nom:.0f} N")
+    bodies = ctx.map_items(body_item, [dict(gp=gp, which=w, path=paths[w], spec=spec, E=E, nu=nu,
+                                            candidate_radius=cand) for w in ("pinion", "gear")],
+                           keys=["body-pinion", "body-gear"], desc="mesh, factorise, influence")
+    from geometry import tca
+    cs = tca.contact_states(gp, phi_fe, strict=False)
+    spacing = GRID_SPACING_FACTOR * spec.h_contact
+    items = []
+    for i, p in enumerate(phi_fe):
+        items.append(dict(gp=gp, phi=float(p), torque=T, E=E, nu=nu, spacing=spacing,
+                          s1=MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand),
+                          s2=MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)))
+    pos = ctx.map_items(position_item, items, keys=[f"pos-{i:03d}" for i in range(len(items))],
+                        desc="contact positions")
+    light = [{k: v for k, v in bd.items() if k != "surface"} for bd in bodies]
+    fields = ctx.map_items(fields_item, [dict(body=light[0], loads=[r["loads_pinion"] for r in pos], E=E, nu=nu),
+                                         dict(body=light[1], loads=[r["loads_gear"] for r in pos], E=E, nu=nu)],
+                           keys=["fields-pinion", "fields-gear"], desc="fields for VTU")
+    arr = lambda k, dt=float: np.array([r[k] for r in pos], dtype=dt)
+    in_contact = arr("n_active", int) > 0
+    K = np.where(in_contact, arr("K_N_per_m"), 0.0)
+    out = dict(
+        phi_rad=np.asarray(phi_fe, float), K_N_per_m=K, delta_m=arr("delta_m"), F_N=arr("F_N"),
+        rotation_rad=arr("rotation_rad"), contact_area_m2=arr("contact_area_m2"),
+        max_pressure_Pa=arr("max_pressure_Pa"), iterations=arr("iterations", int), in_contact=in_contact,
+        ellipse_a_m=arr("ellipse_a_m"), ellipse_b_m=arr("ellipse_b_m"), pfit_p0_Pa=arr("pfit_p0_Pa"),
+        hertz_a_m=arr("hertz_a_m"), hertz_b_m=arr("hertz_b_m"), hertz_p0_Pa=arr("hertz_p0_Pa"),
+        lever_arm_m=arr("lever_arm_m"), torque_N_m=arr("torque_N_m"), n_active=arr("n_active", int),
+        n_cells=arr("n_cells", int), contact_on_border=arr("contact_on_border", bool),
+        contact_point_m=np.array([r["contact_point_m"] for r in pos]), solve_s=arr("solve_s"),
+        mesh=dict(h_contact_m=spec.h_contact, band_m=spec.band, h_max_m=spec.h_max, growth=spec.growth),
+        bodies=[dict(which=bd["which"], doflocs=bd["doflocs"], t=bd["t"], quality=bd["quality"],
+                     timing=bd["timing"], n_dofs=bd["n_dofs"]) for bd in bodies],
+        pressure_nodes=[(r["pressure_nodes_pinion"], r["pressure_nodes_gear"]) for r in pos],
+        fields=fields, geometry=dict(tca_r["geometry"]) if tca_r else None,
+        transmission_error_rad=np.asarray(cs.transmission_error, float),
+    )
+    return out
+
+
+# ------------------------------------------------------------------ outputs
+def summary(r) -> dict:
+    K = r["K_N_per_m"][r["in_contact"]]
+    b = r["bodies"]
+    return dict(
+        positions=int(len(r["phi_rad"])), positions_in_contact=int(r["in_contact"].sum()),
+        stiffness_mean_N_per_m=float(np.mean(K)) if K.size else float("nan"),
+        stiffness_min_N_per_m=float(np.min(K)) if K.size else float("nan"),
+        stiffness_max_N_per_m=float(np.max(K)) if K.size else float("nan"),
+        deflection_mean_m=float(np.nanmean(r["delta_m"])), normal_force_mean_N=float(np.mean(r["F_N"][r["in_contact"]])) if K.size else 0.0,
+        max_pressure_Pa=float(np.max(r["max_pressure_Pa"])), contact_area_mean_m2=float(np.mean(r["contact_area_m2"])),
+        active_set_iterations_max=int(np.max(r["iterations"])),
+        contact_element_size_m=r["mesh"]["h_contact_m"], refined_band_m=r["mesh"]["band_m"],
+        dofs_pinion=int(b[0]["n_dofs"]), dofs_gear=int(b[1]["n_dofs"]),
+        min_sicn_pinion=b[0]["quality"]["min_sicn"], min_sicn_gear=b[1]["quality"]["min_sicn"],
+        mesh_time_s=float(b[0]["timing"]["mesh_s"] + b[1]["timing"]["mesh_s"]),
+        factorise_time_s=float(b[0]["timing"]["assemble_factorise_s"] + b[1]["timing"]["assemble_factorise_s"]),
+        influence_time_s=float(b[0]["timing"]["influence_s"] + b[1]["timing"]["influence_s"]),
+        position_time_mean_s=float(np.mean(r["solve_s"])),
+    )
+
+
+def write(result, outdir, design):
+    r = result
+    write_json(outdir / "summary.json", summary(r))
+    with open(outdir / "stiffness.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["phi_rad", "phi_deg", "K_N_per_m", "delta_m", "F_N", "rotation_rad", "contact_area_m2",
+                    "max_pressure_Pa", "ellipse_a_m", "ellipse_b_m", "iterations", "in_contact"])
+        for i in range(len(r["phi_rad"])):
+            w.writerow([f"{r['phi_rad'][i]:.10e}", f"{math.degrees(r['phi_rad'][i]):.4f}", f"{r['K_N_per_m'][i]:.6e}",
+                        f"{r['delta_m'][i]:.6e}", f"{r['F_N'][i]:.6e}", f"{r['rotation_rad'][i]:.6e}",
+                        f"{r['contact_area_m2'][i]:.6e}", f"{r['max_pressure_Pa'][i]:.6e}",
+                        f"{r['ellipse_a_m'][i]:.6e}", f"{r['ellipse_b_m'][i]:.6e}", int(r["iterations"][i]),
+                        int(r["in_contact"][i])])
+    _plot(r, outdir / "stiffness.png")
+    _write_vtu(r, outdir)
+
+
+def _plot(r, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    deg = np.degrees(r["phi_rad"] - r["phi_rad"][0])
+    fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    ax[0].plot(deg, r["K_N_per_m"] / 1e9, "o-")
+    ax[0].set_ylabel("single-pair K [GN/m]")
+    ax[0].grid(True)
+    ax[1].plot(deg, r["max_pressure_Pa"] / 1e9, "s-", label="FE max pressure")
+    ax[1].plot(deg, r["hertz_p0_Pa"] / 1e9, "--", label="Hertz p0 (nominal force)")
+    ax[1].set_ylabel("pressure [GPa]")
+    ax[1].set_xlabel("pinion rotation from the first position [deg]")
+    ax[1].legend()
+    ax[1].grid(True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _write_vtu(r, outdir):
+    """One VTU per position: both teeth placed at the position (fixed frame), vertex fields."""
+    import meshio
+    from geometry.params import GearPairGeometry
+    from geometry.placement import gear_transform, pinion_transform
+    if r.get("geometry") is None:
+        return
+    gp = GearPairGeometry(**r["geometry"])
+    vdir = outdir / "vtu"
+    vdir.mkdir(exist_ok=True)
+    nv = [int(b["t"][:4].max()) + 1 for b in r["bodies"]]
+    for i, phi in enumerate(r["phi_rad"]):
+        pts, cells, disp, vm, pres, body_id = [], [], [], [], [], []
+        off = 0
+        for k, b in enumerate(r["bodies"]):
+            R, t = (pinion_transform(gp, phi) if k == 0 else
+                    gear_transform(gp, phi, float(r["transmission_error_rad"][i])))
+            X = b["doflocs"][:, :nv[k]].T
+            pts.append(X @ R.T + t)
+            cells.append(b["t"][:4].T + off)
+            u = r["fields"][k]["displacement_m"][i][:nv[k]].astype(float)
+            disp.append(u @ R.T)
+            vm.append(r["fields"][k]["von_mises_Pa"][i].astype(float))
+            p = np.zeros(nv[k])
+            nodes, val = r["pressure_nodes"][i][k]
+            m = nodes < nv[k]
+            p[nodes[m]] = val[m]
+            pres.append(p)
+            body_id.append(np.full(b["t"].shape[1], k))
+            off += nv[k]
+        mesh = meshio.Mesh(np.vstack(pts), [("tetra", np.vstack(cells))],
+                           point_data={"displacement_m": np.vstack(disp), "contact_pressure_Pa": np.concatenate(pres)},
+                           cell_data={"von_mises_Pa": [np.concatenate(vm)], "body": [np.concatenate(body_id)]})
+        mesh.write(vdir / f"position_{i:03d}.vtu")
