@@ -1,0 +1,140 @@
+"""Benchmark of the FE stiffness stage: timings, memory, mesh convergence.
+
+    python bench/bench_fem.py                    # convergence: 3 levels x 3 positions
+    python bench/bench_fem.py --levels 1.0 0.7 0.5 --positions 3
+    python bench/bench_fem.py --hertz            # Hertz validation table only
+
+Per level: mesh, assemble+factorise, influence time and DOFs of each body, time per
+position, peak RSS; K at the positions with Richardson extrapolation over the levels
+(h ratio taken from the contact element sizes; order fitted when 3 levels are given).
+Set OMP/MKL threads to 1 (done here). Prints a table and writes bench/bench_fem.json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import sys
+import time
+from pathlib import Path
+
+for _k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_k, "1")
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import numpy as np  # noqa: E402
+
+
+def peak_rss_gb():
+    self_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    child_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    return max(self_kb, child_kb) / 1e6
+
+
+def run_level(design, factor, n_positions):
+    from dataclasses import replace
+    from fem import mesh_stiffness as MS
+    from fem import stage
+    from fem.tooth_mesh import MeshSpec
+    from geometry import tca
+    gp = stage._pair(design)
+    phi_all = stage._fe_positions(design, gp)
+    _, paths, spec, a, b, F = stage._path_and_spec(design, gp, phi_all)
+    spec = replace(spec, h_contact=factor * float(np.min(b)))
+    E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
+    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
+    bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
+    cs = tca.contact_states(gp, phi_all, strict=False)
+    # positions in contact, spread over the engagement
+    rows = []
+    inside = np.flatnonzero(MS._inside_member(gp, "pinion", cs.point_pinion, 1e-3)
+                            & MS._inside_member(gp, "gear", cs.point_gear, 1e-3))
+    for i in inside[np.linspace(0, len(inside) - 1, n_positions).round().astype(int)]:
+        s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand)
+        s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)
+        r = MS.solve_position(gp, float(phi_all[i]), s1, s2, T, E, nu, stage.GRID_SPACING_FACTOR * spec.h_contact)
+        rows.append({k: r[k] for k in ("phi_rad", "K_N_per_m", "delta_m", "F_N", "max_pressure_Pa",
+                                        "contact_area_m2", "iterations", "n_active", "solve_s")})
+    return dict(factor=factor, h_contact_m=spec.h_contact,
+                bodies=[dict(which=bd["which"], n_dofs=bd["n_dofs"], timing=bd["timing"],
+                             quality={k: v for k, v in bd["quality"].items() if isinstance(v, (int, float))})
+                        for bd in bodies],
+                positions=rows, peak_rss_gb=peak_rss_gb())
+
+
+def richardson(h, K):
+    """Extrapolated K(h -> 0) and observed order from 3 levels (or order 2 from 2 levels)."""
+    h, K = np.asarray(h, float), np.asarray(K, float)
+    if len(h) >= 3:
+        from scipy.optimize import brentq
+        d1, d2 = K[0] - K[1], K[1] - K[2]
+        if d1 * d2 > 0:
+            f = lambda p: d1 / d2 - (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)
+            try:
+                p = brentq(f, 0.2, 6.0)
+            except ValueError:
+                p = 2.0
+        else:
+            p = 2.0
+    else:
+        p = 2.0
+    Kinf = K[-1] + (K[-1] - K[-2]) / ((h[-2] / h[-1]) ** p - 1)
+    return float(Kinf), float(p)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--design", default=str(Path(__file__).resolve().parent.parent / "designs" / "paper.toml"))
+    ap.add_argument("--levels", type=float, nargs="+", default=[1.0, 0.7, 0.5],
+                    help="contact_size_factor of each level (element size / Hertz b)")
+    ap.add_argument("--positions", type=int, default=3)
+    ap.add_argument("--hertz", action="store_true")
+    ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "bench_fem.json"))
+    args = ap.parse_args(argv)
+    if args.hertz:
+        from fem.hertz_validation import validate_hertz
+        for h in (0.4e-3, 0.3e-3, 0.25e-3):
+            r = validate_hertz(h_contact=h, loads=(800.0, 1600.0, 3200.0, 4800.0), grid_factor=0.6, n_sub=3)
+            for row in r["rows"]:
+                print(f"h={h * 1e3:.2f} mm F={row['F_N']:6.0f} N  a {100 * (row['a_pfit_m'] / row['a_hertz_m'] - 1):+.2f} %"
+                      f"  p0 {100 * (row['p0_fit_Pa'] / row['p0_hertz_Pa'] - 1):+.2f} %"
+                      f"  w/w_H {row['approach_m'] / row['approach_hertz_m']:.4f}")
+            print(f"  dofs {r['dofs']}, c1/c1_H {r['law_c1_over_hertz']:.4f}, timing {r['timing']}")
+        return
+    from design import load_design
+    design = load_design(args.design)
+    levels = []
+    for f in args.levels:
+        t0 = time.perf_counter()
+        lv = run_level(design, f, args.positions)
+        lv["total_s"] = time.perf_counter() - t0
+        levels.append(lv)
+        b = lv["bodies"]
+        print(f"factor {f:.2f}  h = {lv['h_contact_m'] * 1e3:.3f} mm  DOFs {b[0]['n_dofs']:,} / {b[1]['n_dofs']:,}"
+              f"  mesh {b[0]['timing']['mesh_s']:.1f}/{b[1]['timing']['mesh_s']:.1f} s"
+              f"  factorise {b[0]['timing']['assemble_factorise_s']:.1f}/{b[1]['timing']['assemble_factorise_s']:.1f} s"
+              f"  influence {b[0]['timing']['influence_s']:.1f}/{b[1]['timing']['influence_s']:.1f} s"
+              f" ({b[0]['timing']['n_influence_solves']}/{b[1]['timing']['n_influence_solves']} solves)"
+              f"  peak RSS {lv['peak_rss_gb']:.2f} GB  total {lv['total_s']:.1f} s", flush=True)
+        for r in lv["positions"]:
+            print(f"    phi {np.degrees(r['phi_rad']):8.2f} deg  K {r['K_N_per_m']:.4e} N/m  delta {r['delta_m'] * 1e6:.2f} um"
+                  f"  F {r['F_N']:.0f} N  p_max {r['max_pressure_Pa'] / 1e6:.0f} MPa  it {r['iterations']}  {r['solve_s']:.2f} s",
+                  flush=True)
+    if len(levels) >= 2:
+        h = [lv["h_contact_m"] for lv in levels]
+        print("Richardson extrapolation per position:")
+        for j in range(len(levels[0]["positions"])):
+            K = [lv["positions"][j]["K_N_per_m"] for lv in levels]
+            if not np.all(np.isfinite(K)) or min(K) <= 0:
+                print(f"  position {j}: no contact at some level")
+                continue
+            Kinf, p = richardson(h, K)
+            errs = ", ".join(f"{100 * (k / Kinf - 1):+.2f} %" for k in K)
+            print(f"  phi {np.degrees(levels[0]['positions'][j]['phi_rad']):8.2f} deg: K_inf {Kinf:.4e} N/m, order {p:.2f}; levels {errs}")
+            levels[0].setdefault("richardson", []).append(dict(K_inf=Kinf, order=p, K=K))
+    Path(args.out).write_text(json.dumps(levels, indent=1, default=float))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,112 @@
+"""Single-pair FE mesh stiffness of the paper's tooth pair (coarse meshes).
+
+References: the order of magnitude of the paper (single pair ~ 1e8-1e9 N/m; comprehensive
+mean 1.09e9 N/m over about 4 pairs), static equilibrium (torque = sum of contact forces x
+lever arms), and a second method for the same position: the contact forces applied as
+loads to the full bodies, solved directly (no influence matrix), must close the gaps of the
+active cells.
+"""
+import numpy as np
+import pytest
+
+import pipeline
+from design import DesignError, load_design
+from fem import mesh_stiffness as MS
+from fem import stage
+from geometry import tca
+
+from conftest import PAPER
+
+COARSE = {("mesh", "contact_size_factor"): "1.2", ("mesh", "size_max_mm"): "5.0", ("fe", "positions"): "4"}
+
+
+@pytest.fixture(scope="module")
+def pair():
+    design = load_design(PAPER)
+    gp = stage._pair(design)
+    phi_all = stage._fe_positions(design, gp)
+    _, paths, spec, a, b, F = stage._path_and_spec(design, gp, phi_all)
+    from dataclasses import replace
+    spec = replace(spec, h_contact=1.2 * float(np.min(b)), h_max=5e-3)
+    E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
+    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
+    bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
+    cs = tca.contact_states(gp, phi_all, strict=False)
+    inside = np.flatnonzero(MS._inside_member(gp, "pinion", cs.point_pinion, 1e-3)
+                            & MS._inside_member(gp, "gear", cs.point_gear, 1e-3))
+    i = int(inside[len(inside) // 3])
+    s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand)
+    s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)
+    spacing = stage.GRID_SPACING_FACTOR * spec.h_contact
+    res = MS.solve_position(gp, float(phi_all[i]), s1, s2, T, E, nu, spacing)
+    return dict(design=design, gp=gp, bodies=bodies, res=res, s=(s1, s2), phi=float(phi_all[i]),
+                E=E, nu=nu, T=T, spacing=spacing, F_nominal=F)
+
+
+@pytest.mark.slow
+def test_stiffness_positive_and_of_the_papers_order(pair):
+    r = pair["res"]
+    assert r["n_active"] > 3 and r["method"] == "pdas"
+    assert 3e7 < r["K_N_per_m"] < 3e9
+    assert r["delta_m"] > 0 and r["rotation_rad"] > 0
+
+
+@pytest.mark.slow
+def test_torque_equilibrium(pair):
+    r = pair["res"]
+    assert r["torque_N_m"] == pytest.approx(pair["T"], rel=1e-9)
+    # normal force ~ T / R (the cells' lever arms differ a little from the TCA point's)
+    assert r["F_N"] == pytest.approx(pair["T"] / r["lever_arm_m"], rel=0.05)
+
+
+@pytest.mark.slow
+def test_direct_solve_closes_the_gaps(pair):
+    """Second method: loads on the full bodies, direct solves, P2 interpolation of u.n."""
+    gp, r = pair["gp"], pair["res"]
+    s1, s2 = pair["s"]
+    cd = MS.contact_data(gp, pair["phi"], s1, s2, pair["T"], pair["E"], pair["nu"], pair["spacing"],
+                         r["grid_scale"], 3)
+    lam = r["pressure_Pa"] * cd["area"]
+    W1, W2 = cd["W"]
+    un = 0.0
+    for body, W, s in ((pair["bodies"][0], W1, s1), (pair["bodies"][1], W2, s2)):
+        light = {k: v for k, v in body.items() if k != "surface"}
+        f = MS.body_fields(light, [(s["nodes"], W.T @ lam, s["normals"])], pair["E"], pair["nu"])
+        u = f["displacement_m"][0].astype(float)           # (n_nodes, 3)
+        u_n = np.einsum("ij,ji->i", u[s["nodes"]], s["normals"])   # outward normal displacement
+        un = un - W @ u_n          # inward (-n) motion of the flank under the contact forces
+    w = cd["g0"] - cd["m"] * r["rotation_rad"] + un
+    act = r["active"]
+    # gaps of active cells close to within 2 % of the approach; open cells stay open
+    assert np.max(np.abs(w[act])) < 0.02 * r["delta_m"]
+    assert np.min(w[~act], initial=0.0) > -0.02 * r["delta_m"]
+
+
+def test_preflight_rejects_p1_and_oversized_meshes(design_variant):
+    bad = load_design(design_variant({("mesh", "element_order"): "1", ("fe", "max_dofs"): "1000"}, name="bad_fe"))
+    with pytest.raises(DesignError) as e:
+        stage.preflight(bad)
+    msg = str(e.value)
+    assert "[mesh] element_order = 1" in msg and "max_dofs" in msg
+
+
+def test_preflight_rejects_contact_size_above_size_max(design_variant):
+    bad = load_design(design_variant({("mesh", "contact_size_factor"): "5.0", ("mesh", "size_max_mm"): "0.5"},
+                                     name="bad_sizes"))
+    with pytest.raises(DesignError, match="contact_size_factor"):
+        stage.preflight(bad)
+
+
+def test_bad_fe_input_exits_2_and_writes_nothing(design_variant, tmp_path, capsys):
+    path = design_variant({("fe", "max_dofs"): "1000"}, name="tiny_dofs")
+    cache, results = tmp_path / "cache", tmp_path / "results"
+    code = pipeline.main(["--design", str(path), "--stage", "stiffness", "--cache-dir", str(cache),
+                          "--results-dir", str(results), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "max_dofs" in err
+    assert not (results / "tiny_dofs" / "stiffness").exists()
+
+
+def test_coarse_variant_preflight_passes(design_variant):
+    stage.preflight(load_design(design_variant(COARSE, name="coarse")))
