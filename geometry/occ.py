@@ -7,6 +7,12 @@ points.  ``occ.addThruSections`` (smooth, not ruled) lofts the wires into one vo
 B-spline face per section segment plus the two planar end faces.  The lofted flank faces are
 open patches (no seam, no pole) because each flank is one edge of every wire.
 
+Where a crossed-axes gear flank does not reach mid-depth near one face end, the sections
+there are a C1 helical continuation (see :func:`geometry.solids.tooth_sections`); all
+circular segments are then splines through their points (their continued end points are not
+exactly equidistant from a centre) and the flank face is exact only for z in
+``exact_z_range``.
+
 Faces are classified afterwards by sampling each face and finding the nearest section
 segment (a KD-tree over the section points), so the result does not depend on the order in
 which OpenCASCADE returns them.
@@ -65,7 +71,6 @@ def _classify(gmsh, sec, surfaces, tol_end):
     tree = cKDTree(np.concatenate(pts))
     lab = np.concatenate(lab)
     z0, z1 = sec["z"][0], sec["z"][-1]
-    ez0, ez1 = sec.get("exact_z_range", (z0, z1))
     out = {}
     g = np.linspace(0.2, 0.8, 4)
     for s in surfaces:
@@ -77,15 +82,12 @@ def _classify(gmsh, sec, surfaces, tol_end):
             continue
         _, idx = tree.query(X)
         j = np.bincount(lab[idx], minlength=len(order)).argmax()
-        name = sec["names"][order[j]]
-        if name.endswith("_flank") and (np.all(X[:, 2] > ez1 - tol_end) or np.all(X[:, 2] < ez0 + tol_end)):
-            name += "_extension"          # flank continued along the helix beyond the exact stations
-        out[s] = (name, order[j])
+        out[s] = (sec["names"][order[j]], order[j])
     return out
 
 
 def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile: int = 25,
-              sections: dict | None = None, split_blocks: bool = False, max_degree: int = -1) -> dict:
+              sections: dict | None = None, max_degree: int = -1) -> dict:
     """Build the tooth sector as one OCC volume in the current (initialised) gmsh model.
 
     The caller owns gmsh (``gmsh.initialize()`` and ``gmsh.model.add(...)`` done); the model
@@ -96,9 +98,9 @@ def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile:
     dict
         ``volume``: tag of the (single) volume; ``surfaces``: {group: [surface tags]} with the
         groups drive_flank, coast_flank, tip (tip + chamfers), root (root + fillets), bore
-        (pinion) or rim (gear), sides, ends, and drive_flank_extension / coast_flank_extension
-        (flank faces of stations extrapolated along the helix, not on the analytic surface;
-        empty unless ``sections["extrapolated"]`` has True entries); ``segments``: {section segment: [surface tags]};
+        (pinion) or rim (gear), sides, ends; ``exact_z_range``: (z_min, z_max) [m] of the part
+        of the face where the flanks are exact (the whole face except at a crossed-axes gear
+        face end continued along the helix); ``segments``: {section segment: [surface tags]};
         ``sections``: the section dict used.
     """
     import gmsh
@@ -106,25 +108,9 @@ def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile:
     occ = gmsh.model.occ
     order = sec["order"]
     K = len(sec["z"])
-    ext = np.asarray(sec.get("extrapolated", np.zeros(K, bool)))
-    # one loft per block (extrapolated end / complete stations / extrapolated end), so that the
-    # slope jump at the block junction does not make the interpolating loft ring; then fused
-    cuts = [0] + [k for k in range(1, K) if ext[k] != ext[k - 1]] + [K]
-    if not split_blocks:
-        cuts = [0, K]
-    blocks = []
-    for a, b in zip(cuts[:-1], cuts[1:]):
-        lo_k = a - 1 if (a > 0 and ext[a]) else a          # extrapolated blocks start at the junction
-        hi_k = b if (b < K and ext[b - 1] is not None and ext[b]) else b - 1
-        blocks.append((lo_k, min(hi_k, K - 1)))
-    vols = []
-    for a, b in blocks:
-        wires = [_add_wire(occ, sec, k, order) for k in range(a, b + 1)]
-        out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
-        vols += [t for d, t in out if d == 3]
-    if len(vols) > 1:
-        out, _ = occ.fuse([(3, vols[0])], [(3, v) for v in vols[1:]])
-        vols = [t for d, t in out if d == 3]
+    wires = [_add_wire(occ, sec, k, order) for k in range(K)]
+    out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
+    vols = [t for d, t in out if d == 3]
     occ.synchronize()
     if len(vols) != 1:
         raise GeometryError(f"{which}: the loft gave {len(vols)} volumes, expected 1")
@@ -133,14 +119,14 @@ def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile:
     _, surf = gmsh.model.getAdjacencies(3, vol)
     cls = _classify(gmsh, sec, [int(s) for s in surf], tol_end=1e-7)
     groups = {g: [] for g in ("drive_flank", "coast_flank", "tip", "root",
-                              "bore" if which == "pinion" else "rim", "sides", "ends",
-                              "drive_flank_extension", "coast_flank_extension")}
+                              "bore" if which == "pinion" else "rim", "sides", "ends")}
     segs = {nm: [] for nm in order}
     for s, (g, nm) in cls.items():
         groups[g].append(s)
         if nm is not None:
             segs[nm].append(s)
-    return {"volume": vol, "surfaces": groups, "segments": segs, "sections": sec}
+    return {"volume": vol, "surfaces": groups, "segments": segs, "sections": sec,
+            "exact_z_range": sec.get("exact_z_range", (float(sec["z"][0]), float(sec["z"][-1])))}
 
 
 def occ_mass(vol: int) -> float:

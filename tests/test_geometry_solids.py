@@ -27,7 +27,7 @@ def _feasible_hx2():
         hmax = max_addendum1(gp)
     except ImportError:          # pragma: no cover
         return gp
-    if gp.addendum1 > hmax - 0.1 * gp.normal_module:
+    if gp.addendum1 > hmax:      # pointed: lower below the limit
         gp = gp.with_(addendum1=hmax - 0.1 * gp.normal_module)
     return gp
 
@@ -239,3 +239,23 @@ def test_stl_and_step_round_trip(tmp_path, gmsh_session):
     gmsh.model.remove()
     assert abs(v_step / v_ref - 1) < 1e-6
     assert abs(v_ref / ref.volume - 1) < 2e-3
+
+
+@pytest.mark.parametrize("key", ["p1-pinion", "hx2-gear"])
+def test_occ_volume_meshes_with_positive_jacobians(key, gmsh_session):
+    """Check 8 of geometry-model.md: a (coarse, linear) tet mesh of the solid is valid."""
+    gp, which = _case(key)
+    gmsh.model.add(key + "-mesh")
+    b = gocc.tooth_occ(gp, which, sections=sections(key))
+    gmsh.option.setNumber("Mesh.MeshSizeMax", 1.5e-3)
+    gmsh.option.setNumber("Mesh.MeshSizeMin", 0.2e-3)
+    try:
+        gmsh.model.mesh.generate(3)
+        _, tags, _ = gmsh.model.mesh.getElements(3)
+        assert sum(len(t) for t in tags) > 1000
+        _, det, _ = gmsh.model.mesh.getJacobians(4, [0.25, 0.25, 0.25])
+        assert det.min() > 0
+    finally:
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 1e22)
+        gmsh.option.setNumber("Mesh.MeshSizeMin", 0.0)
+        gmsh.model.remove()
