@@ -152,8 +152,11 @@ def flank_deviation(gp: GearPairGeometry, which: str, built: dict, flank: str = 
     import gmsh
     sec = built["sections"]
     K = len(sec["z"])
-    fine = _solids.tooth_sections(gp, which, 2 * K - 1, len(sec["segments"]["flank_lo"][0]),
-                                  fillet=sec["radii"]["fillet"], root_mode=sec["root_mode"])
+    fine = built.get("_fine_sections")
+    if fine is None:                 # cached in ``built`` for the other flank
+        fine = _solids.tooth_sections(gp, which, 2 * K - 1, len(sec["segments"]["flank_lo"][0]),
+                                      fillet=sec["radii"]["fillet"], root_mode=sec["root_mode"])
+        built["_fine_sections"] = fine
     side = sec["drive_side"] if flank == "drive_flank" else ("lo" if sec["drive_side"] == "hi" else "hi")
     nm = "flank_" + side
     P = fine["segments"][nm][1::2]
