@@ -190,8 +190,13 @@ def _read_back(gmsh, order: int, projectors: dict) -> VolumeMesh:
         xm = X[mid_of_edge].T
         chord = 0.5 * (p[:, edges[0]] + p[:, edges[1]])
         elen = np.linalg.norm(p[:, edges[0]] - p[:, edges[1]], axis=0)
-        assert np.all(np.linalg.norm(xm - chord, axis=0) < 0.5 * elen)
+        # a mid-side node farther than half the edge from its chord is a mis-curved edge
+        # (seen at coarse sizes on sharply curved loft faces): straighten it and count it
+        bad = np.linalg.norm(xm - chord, axis=0) >= 0.5 * elen
+        xm[:, bad] = chord[:, bad]
         doflocs[:, nv:] = xm
+    else:
+        bad = np.zeros(0, bool)
     mesh = MeshTet2(doflocs, m2.t)
 
     # physical surface groups -> facets and P2 nodes
@@ -224,7 +229,7 @@ def _read_back(gmsh, order: int, projectors: dict) -> VolumeMesh:
                "mean_gamma": float(np.mean(q_gamma)),
                "min_sicn": float(np.min(q_sicn)),
                "mean_sicn": float(np.mean(q_sicn)),
-               "n_tets": int(etags.size)}
+               "n_tets": int(etags.size), "n_edges_straightened": int(bad.sum())}
     return VolumeMesh(mesh=mesh, facets=facets, nodes=nodes, quality=quality)
 
 

@@ -88,7 +88,7 @@ def prepare_body(gp, which: str, path_points, spec: MeshSpec, E: float, nu: floa
     surf = prepare_surface(body, facets, normal_fn=normal_fn)
     t_infl = time.perf_counter() - t0 - t_mesh - t_fact
     body.free_memory()
-    return dict(which=which, doflocs=vm.mesh.doflocs, t=vm.mesh.t, groups=vm.nodes,
+    return dict(which=which, doflocs=vm.mesh.doflocs, t=vm.mesh.t, groups=vm.nodes, facets=vm.facets,
                 fixed_nodes=fixed, n_dofs=vm.n_dofs, quality=quality,
                 surface=dict(table=surf.table, nodes=surf.nodes, X=surf.X, normals=surf.normals, G=surf.G),
                 timing=dict(mesh_s=t_mesh, assemble_factorise_s=t_fact, influence_s=t_infl,

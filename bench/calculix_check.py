@@ -1,0 +1,91 @@
+"""Peer check of one FE position with CalculiX 2.20 (Debian package calculix-ccx).
+
+    python bench/calculix_check.py [--factor 1.2] [--timeout 1800]
+
+Meshes the paper's pair (contact element size = factor x Hertz b), solves one position
+with fem.mesh_stiffness, writes the same meshes as curved C3D10 with the hub rotation found
+here prescribed (fem.calculix), runs ``ccx`` and compares the reaction torque with the
+design torque: K_ccx / K ~ T_ccx / T. Skips with a message when ccx is not installed.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+for _k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_k, "1")
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import numpy as np  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--design", default=str(Path(__file__).resolve().parent.parent / "designs" / "paper.toml"))
+    ap.add_argument("--factor", type=float, default=1.2)
+    ap.add_argument("--timeout", type=float, default=1800)
+    ap.add_argument("--workdir", default=None)
+    ap.add_argument("--penalty", type=float, default=1e6, help="MPa/mm")
+    args = ap.parse_args(argv)
+    ccx = shutil.which("ccx")
+    from design import load_design
+    from fem import calculix, stage
+    from fem import mesh_stiffness as MS
+    from geometry import tca
+    from geometry.placement import gear_transform, pinion_transform
+    from skfem import MeshTet2
+    design = load_design(args.design)
+    gp = stage._pair(design)
+    phi_all = stage._fe_positions(design, gp)
+    _, paths, spec, a, b, F = stage._path_and_spec(design, gp, phi_all)
+    spec = replace(spec, h_contact=args.factor * float(np.min(b)), h_max=5e-3)
+    E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
+    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
+    bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
+    cs = tca.contact_states(gp, phi_all, strict=False)
+    inside = np.flatnonzero(MS._inside_member(gp, "pinion", cs.point_pinion, 1e-3)
+                            & MS._inside_member(gp, "gear", cs.point_gear, 1e-3))
+    i = int(inside[len(inside) // 3])
+    phi = float(phi_all[i])
+    s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand)
+    s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)
+    r = MS.solve_position(gp, phi, s1, s2, T, E, nu, stage.GRID_SPACING_FACTOR * spec.h_contact)
+    print(f"position {i}: phi = {np.degrees(phi):.2f} deg, this code: K = {r['K_N_per_m']:.4e} N/m, "
+          f"rotation {r['rotation_rad']:.6e} rad, T = {T} N m, DOFs {bodies[0]['n_dofs']} + {bodies[1]['n_dofs']}")
+    members = []
+    for k, bd in enumerate(bodies):
+        R, t = pinion_transform(gp, phi) if k == 0 else gear_transform(gp, phi, float(cs.transmission_error[i]))
+        members.append(dict(mesh=MeshTet2(bd["doflocs"], bd["t"]), R=R, t=t * 1.0,
+                            flank_facets=bd["facets"]["contact_flank"], clamped_nodes=bd["fixed_nodes"]))
+    wd = Path(args.workdir or tempfile.mkdtemp(prefix="ccx_"))
+    wd.mkdir(parents=True, exist_ok=True)
+    deck = calculix.write_deck(wd / "position.inp", members, r["rotation_rad"], cs.point[i], 2.5 * float(np.max(a)),
+                               E, nu, args.penalty)
+    print(f"deck: {deck} ({deck.stat().st_size / 1e6:.1f} MB)")
+    if ccx is None:
+        print("ccx not installed (apt-get install calculix-ccx): deck written, not run")
+        return 0
+    t0 = time.perf_counter()
+    try:
+        subprocess.run([ccx, "-i", "position"], cwd=wd, timeout=args.timeout, check=True,
+                       stdout=open(wd / "ccx.log", "w"), stderr=subprocess.STDOUT,
+                       env={**os.environ, "OMP_NUM_THREADS": "1"})
+    except subprocess.TimeoutExpired:
+        print(f"ccx did not finish in {args.timeout:.0f} s")
+        return 1
+    Mz = calculix.read_moment(wd / "position.dat")
+    dt = time.perf_counter() - t0
+    print(f"CalculiX: reaction torque {Mz:.3f} N m at the same rotation ({dt:.0f} s); "
+          f"K_ccx / K ~ T_ccx / T = {abs(Mz) / T:.4f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
