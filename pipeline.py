@@ -22,6 +22,7 @@ sys.path.insert(0, str(ROOT))
 from design import DesignError, load_design  # noqa: E402
 from runner import registry  # noqa: E402
 from runner.cache import Cache  # noqa: E402
+from runner.errors import StageError  # noqa: E402
 from runner.run import dry_run, run  # noqa: E402
 
 EXIT_BAD_INPUT = 2
@@ -97,6 +98,10 @@ def main(argv=None) -> int:
     except DesignError as exc:  # a check that needs an upstream result (e.g. the FE stiffness)
         return bad_input(f"{exc}\n(stages before this one completed and are cached; nothing of "
                          "the failing stage was written)")
+    except StageError as exc:
+        print(f"error: {exc}\n(stages before this one completed and are cached; nothing of the "
+              "failing stage was written)", file=sys.stderr)
+        return 1
     print_summary(reports, args.results_dir, design)
     return 0
 

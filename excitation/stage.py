@@ -13,6 +13,7 @@ import numpy as np
 
 from . import backlash, fourier, mesh_stiffness, transmission_error
 from runner.atomic import write_json
+from runner.errors import StageError
 
 SAMPLES_PER_PERIOD = 720
 
@@ -22,6 +23,12 @@ def _from_fe(design, inputs):
     z1 = design.gear.teeth_pinion
     pitch = 2.0 * math.pi / z1
     phi_s, K_s = np.asarray(stiff["phi_rad"]), np.asarray(stiff["K_N_per_m"])
+    bad = ~(np.isfinite(K_s) & (K_s > 0))
+    if bad.any():
+        raise StageError("excitation", "the FE stage found no load-carrying contact at pinion angles "
+                         + ", ".join(f"{math.degrees(p):.2f}" for p in phi_s[bad]) + " deg (inside the "
+                         "engagement window); the single-pair curve would have holes. See "
+                         "results/<design>/stiffness/stiffness.csv and the [mesh] / [fe] settings.")
     phi = phi_s[0] + np.linspace(0.0, pitch, SAMPLES_PER_PERIOD, endpoint=False)
     k, pairs = mesh_stiffness.comprehensive(phi, phi_s, K_s, pitch)
     phase = (phi - phi_s[0]) * z1

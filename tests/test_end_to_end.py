@@ -1,0 +1,117 @@
+"""The whole chain on a coarse mesh: design -> TCA -> FE stiffness -> excitation -> dynamics ->
+sensitivity -> report, through the CLI, as a user runs it.
+
+Checks: (1) headline numbers against the values stored in tests/reference/coarse_chain.json
+(a regression guard; regenerate with ``GEARPAIR_UPDATE_REFERENCE=1 pytest tests/test_end_to_end.py``
+after a deliberate change and say why in the commit); (2) independent identities that hold
+whatever the mesh: the superposed stiffness's mean equals the single-pair mean times the
+engagement over the pitch, the static mesh force is T1 / R1, the report carries every stage;
+(3) a rerun recomputes nothing, and a dynamics edit reruns only what follows the excitation.
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import PAPER, ROOT, edit_toml
+
+REFERENCE = ROOT / "tests" / "reference" / "coarse_chain.json"
+COARSE = {
+    ("mesh", "contact_size_factor"): "1.2",
+    ("mesh", "size_max_mm"): "5.0",
+    ("fe", "positions"): "8",
+    ("excitation", "stiffness_source"): '"fe"',
+    ("dynamics", "duration_s"): "0.05",
+    ("dynamics", "steady_state_start_s"): "0.02",
+}
+# stored value -> relative tolerance (meshing is deterministic; the tolerance covers BLAS/MKL
+# rounding across machines, not a change of physics)
+TOLERANCE = {
+    "stiffness.stiffness_mean_N_per_m": 0.02,
+    "stiffness.deflection_mean_m": 0.02,
+    "excitation.stiffness_mean_N_per_m": 0.02,
+    "excitation.contact_ratio": 1e-6,
+    "tca.engagement_angle_deg": 1e-6,
+    "dynamics.x_rms_m": 0.01,
+    "dynamics.F_rms_N": 0.01,
+}
+
+
+def run_cli(tmp, *args):
+    cmd = [sys.executable, str(ROOT / "pipeline.py"), "--cache-dir", str(tmp / "cache"),
+           "--results-dir", str(tmp / "results"), "--quiet", *args]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp, timeout=1500)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return proc.stdout
+
+
+def statuses(stdout):
+    return {p[0]: p[1] for p in (ln.split() for ln in stdout.splitlines())
+            if len(p) >= 2 and p[1] in ("computed", "cached")}
+
+
+@pytest.fixture(scope="module")
+def chain(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("e2e")
+    text = PAPER.read_text().replace('name = "paper"', 'name = "coarse"', 1)
+    for (table, key), value in COARSE.items():
+        text = edit_toml(text, table, key, value)
+    design = tmp / "coarse.toml"
+    design.write_text(text)
+    first = run_cli(tmp, "--design", str(design), "--jobs", "2")
+    root = tmp / "results" / "coarse"
+    summaries = {st: json.loads((root / st / "summary.json").read_text())
+                 for st in ("tca", "stiffness", "excitation", "dynamics", "sensitivity")}
+    return dict(tmp=tmp, design=design, root=root, first=first, s=summaries)
+
+
+def _get(summaries, dotted):
+    stage, key = dotted.split(".", 1)
+    return summaries[stage][key]
+
+
+@pytest.mark.slow
+def test_headline_numbers_match_the_stored_reference(chain):
+    values = {k: _get(chain["s"], k) for k in TOLERANCE}
+    if os.environ.get("GEARPAIR_UPDATE_REFERENCE") == "1":
+        REFERENCE.parent.mkdir(exist_ok=True)
+        REFERENCE.write_text(json.dumps(values, indent=2, sort_keys=True) + "\n")
+    stored = json.loads(REFERENCE.read_text())
+    for key, tol in TOLERANCE.items():
+        assert values[key] == pytest.approx(stored[key], rel=tol), key
+
+
+@pytest.mark.slow
+def test_superposition_and_load_identities(chain):
+    s, root = chain["s"], chain["root"]
+    with open(root / "stiffness" / "stiffness.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    phi = np.array([float(r["phi_rad"]) for r in rows])
+    K = np.array([float(r["K_N_per_m"]) for r in rows])
+    # mean of the pitch-periodic sum of shifted single-pair curves = integral of K over the
+    # engagement / pitch (trapezoid over the FE positions, as the superposition interpolates)
+    pitch = 2 * math.pi / 9
+    expected = np.trapezoid(K, phi) / pitch
+    assert s["excitation"]["stiffness_mean_N_per_m"] == pytest.approx(expected, rel=0.03)
+    assert s["excitation"]["static_mesh_force_N"] == pytest.approx(100.0 / 15.59e-3, rel=1e-6)
+    assert 3e7 < s["stiffness"]["stiffness_mean_N_per_m"] < 3e9      # paper: ~1e9 over ~4 pairs
+    report = (root / "report.md").read_text()
+    for title in ("Tooth geometry", "Single-pair mesh stiffness", "Comprehensive mesh stiffness",
+                  "Dynamic response", "Sensitivity", "Table 2"):
+        assert title in report, title
+
+
+@pytest.mark.slow
+def test_rerun_is_cached_and_dynamics_edit_reruns_only_downstream(chain):
+    tmp, design = chain["tmp"], chain["design"]
+    again = statuses(run_cli(tmp, "--design", str(design)))
+    assert set(again.values()) == {"cached"}, again
+    design.write_text(edit_toml(design.read_text(), "dynamics", "damping_ratio", "0.07"))
+    st = statuses(run_cli(tmp, "--design", str(design)))
+    assert st["tca"] == st["stiffness"] == st["excitation"] == "cached", st
+    assert st["dynamics"] == st["sensitivity"] == st["report"] == "computed", st
