@@ -74,27 +74,53 @@ def point_size_field(centre, h_contact: float, h_max: float,
     return size
 
 
-def path_size_field(path_points, h_contact: float, h_max: float,
-                    r_inner: float, grading: float = 0.3) -> Callable:
+class PathSize:
     """Size field refined along a polyline (a contact path).
 
-    Same law as :func:`point_size_field` with d the distance to the nearest
-    point of the densely resampled polyline ``path_points`` (n, 3) [m].
+    ``h = min(h_max, h_contact + grading * max(0, d - r_inner))``, d the distance to the
+    densely resampled polyline ``path_points`` (n, 3) [m]. Callable (Python evaluation); in
+    :func:`mesh_volume` it becomes gmsh Distance + Threshold fields (evaluated in C++, the
+    Python callback costs ~25 us per query).
     """
-    P = np.asarray(path_points, float)
-    seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
-    n_sub = np.maximum(1, np.ceil(seg / (0.25 * h_contact)).astype(int))
-    dense = [P[:1]]
-    for i, n in enumerate(n_sub):
-        t = np.linspace(0.0, 1.0, n + 1)[1:, None]
-        dense.append(P[i] + t * (P[i + 1] - P[i]))
-    tree = cKDTree(np.vstack(dense))
 
-    def size(x, y, z):
-        d, _ = tree.query((x, y, z))
-        return min(h_max, h_contact + grading * max(0.0, d - r_inner))
+    def __init__(self, path_points, h_contact, h_max, r_inner, grading=0.3):
+        P = np.asarray(path_points, float)
+        seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+        n_sub = np.maximum(1, np.ceil(seg / (0.25 * h_contact)).astype(int))
+        dense = [P[:1]]
+        for i, n in enumerate(n_sub):
+            t = np.linspace(0.0, 1.0, n + 1)[1:, None]
+            dense.append(P[i] + t * (P[i + 1] - P[i]))
+        self.points = np.vstack(dense)
+        self.h_contact, self.h_max, self.r_inner, self.grading = h_contact, h_max, r_inner, grading
+        self._tree = cKDTree(self.points)
 
-    return size
+    def __call__(self, x, y, z):
+        d, _ = self._tree.query((x, y, z))
+        return min(self.h_max, self.h_contact + self.grading * max(0.0, d - self.r_inner))
+
+    def add_gmsh_fields(self, gmsh) -> int:
+        """Distance (to points on the path) + linear Threshold; returns the field tag."""
+        occ = gmsh.model.occ
+        tags = [occ.addPoint(*p) for p in self.points]
+        occ.synchronize()
+        f = gmsh.model.mesh.field
+        dist = f.add("Distance")
+        f.setNumbers(dist, "PointsList", tags)
+        thr = f.add("Threshold")
+        f.setNumber(thr, "InField", dist)
+        f.setNumber(thr, "SizeMin", self.h_contact)
+        f.setNumber(thr, "SizeMax", self.h_max)
+        f.setNumber(thr, "DistMin", self.r_inner)
+        f.setNumber(thr, "DistMax", self.r_inner + (self.h_max - self.h_contact) / max(self.grading, 1e-12))
+        f.setAsBackgroundMesh(thr)
+        return thr
+
+
+def path_size_field(path_points, h_contact: float, h_max: float,
+                    r_inner: float, grading: float = 0.3) -> PathSize:
+    """Size field refined along a polyline (see :class:`PathSize`)."""
+    return PathSize(path_points, h_contact, h_max, r_inner, grading)
 
 
 def _init_gmsh(gmsh):
@@ -135,8 +161,12 @@ def mesh_volume(build: Callable, size: Callable, order: int = 2,
             gmsh.option.setNumber(opt, 0)
         gmsh.option.setNumber("Mesh.RandomSeed", seed)
         gmsh.option.setNumber("Mesh.Algorithm3D", 1)
-        gmsh.model.mesh.setSizeCallback(
-            lambda dim, tag, x, y, z, lc: float(size(x, y, z)))
+        if hasattr(size, "add_gmsh_fields"):
+            size.add_gmsh_fields(gmsh)
+            gmsh.option.setNumber("Mesh.MeshSizeMax", float(size.h_max))
+        else:
+            gmsh.model.mesh.setSizeCallback(
+                lambda dim, tag, x, y, z, lc: float(size(x, y, z)))
         gmsh.model.mesh.generate(3)
         if optimize:
             gmsh.model.mesh.optimize("")
