@@ -246,13 +246,14 @@ def _border_cells(grid, cell_ok):
     return np.array(out, bool)
 
 
-def solve_position(gp, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_grow=3) -> dict:
+def solve_position(gp, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_grow=3,
+                   scale0=1.5) -> dict:
     """Solve one position; grows the grid while the contact touches its border (not a face edge).
 
     Returns a dict of floats and small arrays (picklable); see module docstring.
     """
     t0 = time.perf_counter()
-    scale = 1.5
+    scale = scale0
     for attempt in range(max_grow + 1):
         cd = contact_data(gp, phi1, surf1, surf2, torque, E, nu, spacing, scale, n_sub)
         if cd["n_cells"] == 0:
