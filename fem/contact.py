@@ -378,7 +378,7 @@ class ContactSolution:
     gap_m: np.ndarray           # final gaps w
 
 
-def solve_contact(C, g0, m, T, area, uv, cell) -> ContactSolution:
+def solve_contact(C, g0, m, T, area, uv, cell, max_iter: int = 60) -> ContactSolution:
     """Solve the contact problem and post-process the contact zone.
 
     Parameters
@@ -386,9 +386,10 @@ def solve_contact(C, g0, m, T, area, uv, cell) -> ContactSolution:
     C : (M, M) contact compliance [m/N]; g0 : (M,) initial gaps [m];
     m : (M,) lever arms / direction factors; T : load (N or N m);
     area : (M,) cell areas [m^2]; uv : (2, M) tangent-plane coordinates of
-    the points [m]; cell : (du, dv) grid spacing [m].
+    the points [m]; cell : (du, dv) grid spacing [m]; max_iter : primal-dual
+    active-set iterations before the (finite) primal active-set fallback.
     """
-    lam, theta, act, it, method = solve_complementarity(C, g0, m, T)
+    lam, theta, act, it, method = solve_complementarity(C, g0, m, T, max_iter=max_iter)
     w = g0 - m * theta + C @ lam
     p = lam / area
     ell = ellipse_from_moments(uv[:, act], area[act], cell)

@@ -247,7 +247,7 @@ def _border_cells(grid, cell_ok):
 
 
 def solve_position(gp, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_grow=3,
-                   scale0=1.5) -> dict:
+                   scale0=1.5, max_iter=60) -> dict:
     """Solve one position; grows the grid while the contact touches its border (not a face edge).
 
     Returns a dict of floats and small arrays (picklable); see module docstring.
@@ -258,7 +258,7 @@ def solve_position(gp, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_
         cd = contact_data(gp, phi1, surf1, surf2, torque, E, nu, spacing, scale, n_sub)
         if cd["n_cells"] == 0:
             return _no_contact(phi1, cd, t0)
-        sol = solve_contact(cd["C"], cd["g0"], cd["m"], torque, cd["area"], cd["uv"], cd["cell"])
+        sol = solve_contact(cd["C"], cd["g0"], cd["m"], torque, cd["area"], cd["uv"], cd["cell"], max_iter)
         touching = bool(np.any(sol.active & cd["border"]))
         # border cells at a face or tip edge are legitimate; grow only when the contact reaches
         # the outer ellipse of the grid itself

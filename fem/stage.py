@@ -120,7 +120,7 @@ def body_item(args: dict) -> dict:
 def position_item(args: dict) -> dict:
     """Item 'pos-NNN': one contact solve."""
     return MS.solve_position(args["gp"], args["phi"], args["s1"], args["s2"], args["torque"], args["E"],
-                             args["nu"], args["spacing"], n_sub=N_SUB)
+                             args["nu"], args["spacing"], n_sub=N_SUB, max_iter=args.get("max_iter", 60))
 
 
 def fields_item(args: dict) -> dict:
@@ -147,6 +147,7 @@ def compute(design, inputs, ctx):
     items = []
     for i, p in enumerate(phi_fe):
         items.append(dict(gp=gp, phi=float(p), torque=T, E=E, nu=nu, spacing=spacing,
+                          max_iter=design.fe.max_active_set_iterations,
                           s1=MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand),
                           s2=MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)))
     pos = ctx.map_items(position_item, items, keys=[f"pos-{i:03d}" for i in range(len(items))],
