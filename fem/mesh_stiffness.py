@@ -171,7 +171,7 @@ def tangent_grid(half_a, half_b, spacing, n_sub=3) -> Grid:
 
 # ------------------------------------------------------------------ one position
 def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, grid_scale=1.5,
-                 n_sub=3, force_hint=None, locate_tol=None):
+                 n_sub=3, force_hint=None, locate_tol=None, partial_cells=True):
     """Contact problem (C, g0, m, areas, grid, loads maps) of one position."""
     from geometry import tca
     locate_tol = max(20e-6, 0.05 * spacing) if locate_tol is None else locate_tol
@@ -201,9 +201,17 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
     if ok.any():
         far[ok] = (locate_on_surface(S1, x1[ok].T)[3] > locate_tol) | (locate_on_surface(S2, x2[ok].T)[3] > locate_tol)
     ok &= ~far
-    # a cell is kept if all its sub-points lie on both members
-    cell_ok = ok.reshape(-1, nsub2).all(axis=1)
-    sel = np.repeat(cell_ok, nsub2)
+    okc = ok.reshape(-1, nsub2)
+    if partial_cells:
+        # a cell cut by a face or tip edge keeps its sub-points on both members (its area and
+        # force are those of the covered part); it is kept if its centre is covered
+        cell_ok = okc[:, nsub2 // 2] if n_sub % 2 else okc.any(axis=1)
+        sel = ok & np.repeat(cell_ok, nsub2)
+    else:
+        # a cell is kept only if all its sub-points lie on both members
+        cell_ok = okc.all(axis=1)
+        sel = np.repeat(cell_ok, nsub2)
+    counts = okc[cell_ok].sum(axis=1) if partial_cells else np.full(int(cell_ok.sum()), nsub2)
     x1, x2, s1, s2, n1, Qs = x1[sel], x2[sel], s1[sel], s2[sel], n1[sel], Q[sel]
     uv = grid.uv[:, cell_ok]
     M = uv.shape[1]
@@ -211,11 +219,12 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
                 approach_m=float(np.ravel(hz["approach"])[0]), F_N=F_nom)
     if M == 0:
         return dict(n_cells=0, n_cells_dropped=int((~cell_ok).sum()), R_lever=R_lever, hertz=hz_d, K=K, N=N)
-    Avg = cell_average_matrix(M, nsub2)
+    rows = np.repeat(np.arange(M), counts)
+    Avg = sp.csr_matrix((1.0 / counts[rows], (rows, np.arange(rows.size))), shape=(M, rows.size))
     g0 = Avg @ (s2 - s1)
-    # cell area on the pinion flank: projected area / cos(N, n1)
+    # cell area on the pinion flank: covered fraction x projected area / cos(N, n1)
     cosang = np.abs(n1 @ (R1.T @ N))
-    area = Avg @ (spacing ** 2 / cosang)
+    area = (counts / nsub2) * (Avg @ (spacing ** 2 / cosang))
     X1f = x1 @ R1.T + t1
     m = Avg @ (np.cross(X1f, N) @ EZ)           # lever arm of each point for the pinion rotation
     np1 = np.broadcast_to(R1.T @ N, x1.shape).T
