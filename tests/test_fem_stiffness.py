@@ -110,3 +110,21 @@ def test_bad_fe_input_exits_2_and_writes_nothing(design_variant, tmp_path, capsy
 
 def test_coarse_variant_preflight_passes(design_variant):
     stage.preflight(load_design(design_variant(COARSE, name="coarse")))
+
+
+@pytest.mark.slow
+def test_independent_coarser_mesh_gives_the_same_stiffness(pair):
+    """Second method: both teeth meshed again, independently, at h = 1.6 b (vs 1.2 b)."""
+    from dataclasses import replace
+    design, gp = pair["design"], pair["gp"]
+    phi_all = stage._fe_positions(design, gp)
+    _, paths, spec, a, b, _ = stage._path_and_spec(design, gp, phi_all)
+    spec = replace(spec, h_contact=1.6 * float(np.min(b)), h_max=5e-3)
+    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
+    bodies = [MS.prepare_body(gp, w, paths[w], spec, pair["E"], pair["nu"], cand) for w in ("pinion", "gear")]
+    assert bodies[0]["n_dofs"] < 0.8 * pair["bodies"][0]["n_dofs"]
+    cs = tca.contact_states(gp, np.array([pair["phi"]]))
+    s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[0], 1.6 * cand)
+    s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[0], 1.6 * cand)
+    r = MS.solve_position(gp, pair["phi"], s1, s2, pair["T"], pair["E"], pair["nu"], pair["spacing"])
+    assert r["K_N_per_m"] == pytest.approx(pair["res"]["K_N_per_m"], rel=0.02)
