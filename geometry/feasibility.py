@@ -123,10 +123,24 @@ def check_envelope(gp: GearPairGeometry, theta_range=None, n_theta=61):
     return {"trimmed_fraction": trimmed, "min_cos_near_contact": float(np.min(ref * s[ok & near]))}
 
 
+MIN_CONTACT_RATIO = 1.0   # below it the next pair is not in contact when one leaves: no continuous drive
+
+
 def check_contact_in_faces(gp: GearPairGeometry):
-    """The TCA finds a simply connected engagement window inside both faces (GeometryError if not)."""
-    from .tca import engagement_window
-    return engagement_window(gp)
+    """The TCA finds a simply connected engagement window inside both faces and both tooth
+    depths, at least one angular pitch long (GeometryError if not)."""
+    from .tca import engagement_window, working_depth
+    a, b = engagement_window(gp)
+    ratio = (b - a) / gp.angular_pitch1
+    if ratio < MIN_CONTACT_RATIO:
+        (lo1, hi1), (lo2, hi2) = working_depth(gp)
+        raise GeometryError(
+            f"contact ratio {ratio:.3f} below {MIN_CONTACT_RATIO}: one pair carries the load over only "
+            f"{math.degrees(b - a):.2f} deg of the {math.degrees(gp.angular_pitch1):.2f} deg pitch (the contact "
+            f"leaves the faces or the working depths, pinion {lo1 * 1e3:.3f}-{hi1 * 1e3:.3f} mm, gear "
+            f"{lo2 * 1e3:.3f}-{hi2 * 1e3:.3f} mm from the axes); widen the faces, raise the addendum or "
+            "lower contact_height_factor")
+    return a, b
 
 
 def check_feasible(gp: GearPairGeometry):

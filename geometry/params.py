@@ -286,16 +286,15 @@ def hx2(**overrides) -> GearPairGeometry:
 
     S = 100 deg, b1 = b2 = 50 deg, m_n = 4 cos 50 deg = 2.571 mm, r1/r2 = 18/82 mm,
     E = 100 mm, faces 44.3 / 26.0 mm, a_n = 30 deg, rho1/rho2 = 6.0/6.6 mm.  Pinion addendum
-    1.0 m_p = 4 mm (1.2 m_p makes the tooth pointed at this normal module) and the gear face
-    mid-plane 2 mm off the design contact point along the gear axis: 160.9 deg of engagement
-    (4.02 pairs) inside the faces, as the paper's 32 positions over 160 deg.  The same pair as
-    designs/paper.toml.
+    1.0 m_p = 4 mm (1.2 m_p makes the tooth pointed at this normal module); both face mid-planes
+    on the common perpendicular.  On these crossed axes the contact point climbs the gear flank
+    along the path (78.7 -> 87 mm from the gear axis), so the gear tip, not the faces, ends the
+    engagement: 128.8 deg (3.22 pairs) inside both teeth, not the paper's 160 deg
+    (docs/geometry.md).  The same pair as designs/paper.toml.
     """
     mn = 4.0e-3 * math.cos(math.radians(50))
-    S, b = math.radians(100.0), math.radians(50.0)
-    fc1, fc2 = design_point_face_coordinates(mn, 9, 41, math.radians(30.0), S, b, b, 6.0e-3)
     gp = _make("HX2", mn, 9, 41, 44.3e-3, 26.0e-3, 30.0, 6.0e-3, 6.6e-3, 100.0, 50.0, 50.0,
-               ha1=4.0e-3, face_centre1=fc1, face_centre2=fc2 + 2.0e-3)
+               ha1=4.0e-3, face_centre1=0.0, face_centre2=0.0)
     return replace(gp, **overrides) if overrides else gp
 
 

@@ -270,16 +270,31 @@ def hertz_along_path(cs: ContactState, force, E=E_STEEL, nu=NU_STEEL):
 
 
 # ---------------------------------------------------------------- engagement window
-def _face_excess(gp, phi1, x0=None):
-    """max over both faces of (|axial coordinate - face centre| - half width) [m]; <= 0 inside.
+def working_depth(gp):
+    """Radial band [m] of each member's flank that can carry the contact point:
+    ((r_min1, r_max1), (r_min2, r_max2)), from the end of the root fillet to the start of the
+    tip chamfer (radii about each member's own axis)."""
+    return ((gp.r1 - gp.dedendum1 + gp.fillet1, gp.r1 + gp.addendum1 - gp.tip_chamfer1),
+            (gp.r2 - gp.dedendum2 + gp.fillet2, gp.r2 + gp.addendum2 - gp.tip_chamfer2))
 
-    +inf where the TCA has no solution.
+
+def _face_excess(gp, phi1, x0=None):
+    """How far [m] the contact point lies outside the teeth; <= 0 inside.
+
+    The largest of: |axial coordinate - face centre| - half face width (both members), and the
+    radial distance outside each member's working depth (:func:`working_depth`). On crossed
+    axes the contact point migrates radially on the gear along the path, so the tooth depth,
+    not only the face width, ends the engagement. +inf where the TCA has no solution.
     """
     x, _ = solve_contact(gp, np.atleast_1d(phi1), x0=x0, strict=False)
     fc = _face_coords(gp, x)
     e1 = np.abs(fc.face_coord_pinion - gp.face_centre1) - 0.5 * gp.face_width1
     e2 = np.abs(fc.face_coord_gear - gp.face_centre2) - 0.5 * gp.face_width2
-    return np.where(np.isfinite(e1 + e2), np.maximum(e1, e2), np.inf)
+    (lo1, hi1), (lo2, hi2) = working_depth(gp)
+    e3 = np.maximum(fc.radius_pinion - hi1, lo1 - fc.radius_pinion)
+    e4 = np.maximum(fc.radius_gear - hi2, lo2 - fc.radius_gear)
+    ex = np.maximum(np.maximum(e1, e2), np.maximum(e3, e4))
+    return np.where(np.isfinite(ex), ex, np.inf)
 
 
 class _FC:
@@ -291,6 +306,7 @@ def _face_coords(gp, x):
     r2, _ = gear_drive_flank(gp, x[:, 2], x[:, 3])
     fc = _FC()
     fc.face_coord_pinion, fc.face_coord_gear = r1[:, 2], r2[:, 2]
+    fc.radius_pinion, fc.radius_gear = np.hypot(r1[:, 0], r1[:, 1]), np.hypot(r2[:, 0], r2[:, 1])
     return fc
 
 
@@ -306,8 +322,8 @@ def face_coordinates(gp, phi1):
 def engagement_window(gp: GearPairGeometry, n_scan=181):
     """(phi_in, phi_out) [rad]: pinion angles of meshing-in and meshing-out.
 
-    The contact point lies inside both faces for phi_in <= phi1 <= phi_out (pinion turning
-    in +phi1).  Found by scanning the TCA over the pinion angles of the continuous contact-root
+    The contact point lies inside both faces and inside both teeth's working depth for
+    phi_in <= phi1 <= phi_out (pinion turning in +phi1).  Found by scanning the TCA over the pinion angles of the continuous contact-root
     table (at most +-pi) and refining both ends with Brent's method (|error| < 1e-12 rad).
 
     Raises
@@ -323,15 +339,16 @@ def engagement_window(gp: GearPairGeometry, n_scan=181):
     inside = ex <= 0
     if not inside.any():
         raise GeometryError(
-            "no contact inside both faces: the contact path misses the face widths "
+            "no contact inside both faces: the contact path misses the face widths or the tooth depths "
             f"(face_width1 = {gp.face_width1:.4g} m, face_width2 = {gp.face_width2:.4g} m, "
-            f"face centres {gp.face_centre1:.4g} / {gp.face_centre2:.4g} m); "
+            f"face centres {gp.face_centre1:.4g} / {gp.face_centre2:.4g} m, working depths "
+            f"{tuple(round(v, 6) for d in working_depth(gp) for v in d)} m); "
             f"the smallest excess over the faces is {np.min(ex):.3g} m, it must be <= 0")
     idx = np.where(inside)[0]
     i0, i1 = idx[0], idx[-1]
     if np.any(~inside[i0:i1 + 1]):
-        raise GeometryError("the contact leaves the faces and comes back: engagement window not simply "
-                            "connected (check face_centre1/face_centre2 and the face widths)")
+        raise GeometryError("the contact leaves the teeth and comes back: engagement window not simply "
+                            "connected (check face_centre1/face_centre2, the face widths and the tooth depths)")
     if i0 == 0 or i1 == n_scan - 1:
         raise GeometryError(
             f"engagement window wider than the scanned range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg: "
@@ -343,7 +360,7 @@ def engagement_window(gp: GearPairGeometry, n_scan=181):
 
 
 def engagement_angle(gp):
-    """Pinion rotation [rad] from meshing-in to meshing-out (contact inside both faces)."""
+    """Pinion rotation [rad] from meshing-in to meshing-out (contact inside both teeth)."""
     a, b = engagement_window(gp)
     return b - a
 
@@ -354,7 +371,7 @@ def contact_ratio(gp):
 
 
 def pairs_in_contact(gp, phi1):
-    """Number of tooth pairs whose contact lies inside the faces at pinion angle(s) phi1."""
+    """Number of tooth pairs whose contact lies inside both teeth at pinion angle(s) phi1."""
     a, b = engagement_window(gp)
     tau = gp.angular_pitch1
     phi1 = np.atleast_1d(np.asarray(phi1, float))

@@ -79,10 +79,10 @@ def test_stage_preflight_and_compute(design_variant, tmp_path):
     bad = load_design(design_variant({("gear", "addendum_pinion_factor"): "1.2"}, name="bad"))
     with pytest.raises(DesignError, match="addendum_pinion_factor"):
         stage.preflight(bad)                                    # JB 929-67's 1.2 m_p: pointed pinion
-    wide = load_design(design_variant({("gear", "face_offset_gear_mm"): "0.0"}, name="wide"))
+    wide = load_design(design_variant({("fe", "engagement_deg"): "160.0"}, name="wide"))
     with pytest.raises(DesignError, match=r"\[fe\] engagement_deg"):
-        stage.preflight(wide)                                   # 160 deg > TCA window (149.8) + 1 deg
-    ok = load_design(design_variant({("fe", "engagement_deg"): "140.0", ("fe", "positions"): "8"}, name="ok"))
+        stage.preflight(wide)                                   # the paper's 160 deg > TCA window (128.8) + 1 deg
+    ok = load_design(design_variant({("fe", "engagement_deg"): "120.0", ("fe", "positions"): "8"}, name="ok"))
     stage.preflight(ok)
 
     class Ctx:
@@ -93,7 +93,7 @@ def test_stage_preflight_and_compute(design_variant, tmp_path):
     a, b = tca.engagement_window(gp)
     assert r["engagement_rad"] == pytest.approx((a, b))
     fe = r["fe_positions_rad"]
-    assert len(fe) == 8 and fe[-1] - fe[0] == pytest.approx(math.radians(140)) and 0.5 * (fe[0] + fe[-1]) == pytest.approx(0.5 * (a + b))
+    assert len(fe) == 8 and fe[-1] - fe[0] == pytest.approx(math.radians(120)) and 0.5 * (fe[0] + fe[-1]) == pytest.approx(0.5 * (a + b))
     assert r["nominal_force_N"] == pytest.approx(100.0 / r["lever_arm_m"][0])
     for k, shape in (("contact_point_m", 3), ("normal", 3), ("curvature_1_per_m", 2)):
         assert r[k].shape == (len(r["phi_rad"]), shape)

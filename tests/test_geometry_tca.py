@@ -24,7 +24,10 @@ def test_meshing_root_continuous_monotone(gp):
     slope = tca.meshing_slope(gp, np.linspace(a, b, 41))
     assert slope.min() > 1e-4                                   # HX2: 0.81 mm (geometry-model.md)
     if gp.name == "HX2":
-        assert slope.min() == pytest.approx(0.81e-3, rel=0.01)
+        # geometry-model.md's 0.81 mm is the minimum over its faces-only 160 deg window, which
+        # reaches 101 deg (our depth-limited window ends at 41 deg)
+        wide = tca.meshing_slope(gp, np.radians(np.linspace(-59.67, 101.26, 81)))
+        assert wide.min() == pytest.approx(0.81e-3, rel=0.01)
 
 
 def test_conjugate_contact_and_normals(gp):
@@ -51,12 +54,20 @@ def test_lever_arm_constant_and_ratio(gp):
 
 
 def test_engagement_window_is_faces(gp):
+    """Check 5: the window is where the contact point lies inside both faces and both working
+    depths: at its ends one of them is exactly reached, inside all hold."""
     a, b = tca.engagement_window(gp)
-    for phi in (a, b):
-        z1, z2 = tca.face_coordinates(gp, [phi])
-        assert max(abs(z1[0]) - gp.face_width1 / 2, abs(z2[0]) - gp.face_width2 / 2) == pytest.approx(0, abs=1e-9)
-    zin1, zin2 = tca.face_coordinates(gp, np.linspace(a, b, 21)[1:-1])
-    assert np.all(np.abs(zin1) < gp.face_width1 / 2) and np.all(np.abs(zin2) < gp.face_width2 / 2)
+    (lo1, hi1), (lo2, hi2) = tca.working_depth(gp)
+
+    def margins(phi):
+        cs = tca.contact_states(gp, np.atleast_1d(phi))
+        z1, z2 = tca.face_coordinates(gp, np.atleast_1d(phi))
+        r1 = np.hypot(*cs.point_pinion[:, :2].T)
+        r2 = np.hypot(*cs.point_gear[:, :2].T)
+        return np.stack([np.abs(z1) - gp.face_width1 / 2, np.abs(z2) - gp.face_width2 / 2,
+                         r1 - hi1, lo1 - r1, r2 - hi2, lo2 - r2])
+    assert margins([a, b]).max(axis=0) == pytest.approx([0.0, 0.0], abs=1e-9)
+    assert np.all(margins(np.linspace(a, b, 21)[1:-1]) < 0)
     assert tca.contact_ratio(gp) == pytest.approx((b - a) / (2 * math.pi / gp.z1), rel=1e-12)
 
 
