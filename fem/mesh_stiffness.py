@@ -88,6 +88,12 @@ def prepare_body(gp, which: str, path_points, spec: MeshSpec, E: float, nu: floa
     surf = prepare_surface(body, facets, normal_fn=normal_fn)
     t_infl = time.perf_counter() - t0 - t_mesh - t_fact
     body.free_memory()
+    d = np.diag(surf.G)
+    if not np.all(d > 0):
+        raise RuntimeError(f"{which}: {int((d <= 0).sum())} candidate nodes with non-positive compliance: "
+                           "the stiffness matrix is not positive definite (inverted or degenerate elements)")
+    quality["compliance_diag_min_m_per_N"] = float(d.min())
+    quality["compliance_diag_max_m_per_N"] = float(d.max())
     return dict(which=which, doflocs=vm.mesh.doflocs, t=vm.mesh.t, groups=vm.nodes, facets=vm.facets,
                 fixed_nodes=fixed, n_dofs=vm.n_dofs, quality=quality,
                 surface=dict(table=surf.table, nodes=surf.nodes, X=surf.X, normals=surf.normals, G=surf.G),
