@@ -23,7 +23,10 @@ def _from_fe(design, inputs):
     z1 = design.gear.teeth_pinion
     pitch = 2.0 * math.pi / z1
     phi_s, K_s = np.asarray(stiff["phi_rad"]), np.asarray(stiff["K_N_per_m"])
+    # meshing-in and meshing-out put the contact point on a tooth edge: zero stiffness there is
+    # the end of the pair's curve; a zero inside the window is a hole
     bad = ~(np.isfinite(K_s) & (K_s > 0))
+    bad[[0, -1]] &= ~(np.asarray(K_s)[[0, -1]] == 0.0)
     if bad.any():
         raise StageError("excitation", "the FE stage found no load-carrying contact at pinion angles "
                          + ", ".join(f"{math.degrees(p):.2f}" for p in phi_s[bad]) + " deg (inside the "

@@ -85,5 +85,6 @@ def test_holes_in_the_fe_curve_are_refused(design_variant):
     with pytest.raises(StageError, match=r"no load-carrying contact at pinion angles 57\.30 deg"):
         stage.compute(design, inputs, None)
     K[5] = 1e8
+    K[[0, -1]] = 0.0       # contact on a tooth edge at meshing-in and -out: the curve's ends, not holes
     out = stage.compute(design, inputs, None)
     assert out["a"][0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
