@@ -98,6 +98,19 @@ def _summary(r):
     return s
 
 
+def fourier_markdown(result) -> str:
+    """The Fourier coefficients in the paper's Table 2 form, ours beside the paper's."""
+    a, b, t2a, t2b = result["a"], result["b"], result["table2_a"], result["table2_b"]
+    val = lambda arr, j: f"{arr[j]:.4e}" if j < len(arr) else ""
+    lines = ["# Mesh stiffness Fourier series k = a0 + sum a_j cos(j w t) + b_j sin(j w t) (paper Table 2)", "",
+             f"Stiffness source: {result['source']}. Fit residual: RMS {result['fit_rms']:.4g} N/m, "
+             f"max {result['fit_max']:.4g} N/m.", "",
+             "| j | a_j (N/m) | b_j (N/m) | paper a_j (N/m) | paper b_j (N/m) |", "|---|---|---|---|---|"]
+    for j in range(max(len(a), len(t2a))):
+        lines.append(f"| {j} | {val(a, j)} | {val(b, j) if j else ''} | {val(t2a, j)} | {val(t2b, j) if j else ''} |")
+    return "\n".join(lines) + "\n"
+
+
 def write(result, outdir, design):
     from . import plots
     write_json(outdir / "summary.json", _summary(result))
@@ -115,6 +128,8 @@ def write(result, outdir, design):
             sup = "" if result["k_superposed"] is None else f"{result['k_superposed'][i]:.6e}"
             pr = "" if result["pairs"] is None else int(result["pairs"][i])
             w.writerow([f"{ph:.6f}", f"{result['k_fit'][i]:.6e}", sup, pr, f"{result['load_deformation_m'][i]:.6e}"])
+    with open(outdir / "fourier_coefficients.md", "w") as fh:
+        fh.write(fourier_markdown(result))
     plots.stiffness(result, outdir / "mesh_stiffness.png")
     plots.transmission_error(result, outdir / "transmission_error.png")
     plots.backlash(result, outdir / "backlash.png")

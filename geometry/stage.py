@@ -17,7 +17,7 @@ from runner.atomic import write_json
 
 from . import feasibility, tca
 from .from_design import pair_geometry
-from .params import GeometryError
+from .params import GearPairGeometry, GeometryError
 
 N_PATH = 65           # path samples over the engagement window
 FE_TOLERANCE_DEG = 1.0
@@ -171,3 +171,9 @@ def write(result, outdir, design):
     plots.contact_path(r, outdir / "contact_path_pinion.png", "pinion")
     plots.contact_path(r, outdir / "contact_path_gear.png", "gear")
     plots.contact_ellipses(r, outdir / "contact_ellipses.png")
+    from . import pair_figure
+    gp = GearPairGeometry(**r["geometry"])
+    mid = len(r["phi_rad"]) // 2
+    pair_figure.tooth_pair(gp, float(r["phi_rad"][mid]), r["contact_point_m"][mid], r["normal"][mid],
+                           outdir / "tooth_pair.png")
+    pair_figure.export_solids(gp, outdir)

@@ -105,6 +105,15 @@ def summary_table(summary: dict) -> str:
     return "\n".join(lines) if len(lines) > 2 else ""
 
 
+def demote(markdown: str, levels: int = 2, title: str = "") -> str:
+    """Shift a stage's markdown headings down ``levels`` so they nest under the report's sections
+    (a document without a heading gets ``title`` as one)."""
+    lines = markdown.splitlines()
+    if not any(ln.startswith("#") for ln in lines) and title:
+        lines = [f"# {title}", ""] + lines
+    return "\n".join("#" * levels + ln if ln.startswith("#") else ln for ln in lines)
+
+
 def _stage_section(name, summary, stage_dir: Path, root: Path) -> list[str]:
     title, blurb = SECTIONS.get(name, (name, ""))
     out = [f"## {title}", "", blurb, ""]
@@ -112,7 +121,7 @@ def _stage_section(name, summary, stage_dir: Path, root: Path) -> list[str]:
     if table:
         out += [table, ""]
     for md in sorted(stage_dir.glob("*.md")):
-        out += [f"### {md.stem.replace('_', ' ')}", "", md.read_text().strip(), ""]
+        out += [demote(md.read_text().strip(), title=md.stem.replace("_", " ")), ""]
     for png in sorted(stage_dir.glob("*.png")):
         rel = png.relative_to(root).as_posix()
         out += [f"![{png.stem.replace('_', ' ')}]({rel})", ""]
@@ -144,7 +153,7 @@ def render(result, root: Path, design_text: str, date: str) -> str:
     if validation.is_dir():
         out += ["## Validation", ""]
         for md in sorted(validation.glob("*.md")):
-            out += [md.read_text().strip(), ""]
+            out += [demote(md.read_text().strip(), title=md.stem.replace("_", " ")), ""]
     return "\n".join(out) + "\n"
 
 
