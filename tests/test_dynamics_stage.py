@@ -16,7 +16,7 @@ from dynamics import readings as R
 from dynamics import sensitivity_stage, stage
 from excitation import stage as excitation_stage
 
-from conftest import PAPER
+from conftest import PAPER, edit_toml
 
 
 class InlineContext:
@@ -33,9 +33,14 @@ class InlineContext:
         pass
 
 
+TABLE2 = {("excitation", "stiffness_source"): '"paper-table2"'}   # these tests run from the paper's Table 2
+
+
 @pytest.fixture(scope="module")
-def paper_design():
-    return load_design(PAPER)
+def paper_design(tmp_path_factory):
+    path = tmp_path_factory.mktemp("table2") / "paper.toml"
+    path.write_text(edit_toml(PAPER.read_text(), "excitation", "stiffness_source", '"paper-table2"'))
+    return load_design(path)
 
 
 @pytest.fixture(scope="module")
@@ -118,7 +123,7 @@ def test_sensitivity_stage_reproduces_paper_tables(paper_design, excitation, tmp
 
 
 def test_time_step_too_large_is_rejected_before_work(design_variant, tmp_path):
-    path = design_variant({("dynamics", "time_step_s"): "1e-4"}, name="coarse")
+    path = design_variant({("dynamics", "time_step_s"): "1e-4", **TABLE2}, name="coarse")
     d = load_design(path)
     with pytest.raises(DesignError, match=r"\[dynamics\] time_step_s"):
         stage.preflight(d)
@@ -132,7 +137,7 @@ def test_time_step_too_large_is_rejected_before_work(design_variant, tmp_path):
 
 def test_load_deformation_enters_the_transmission_error(design_variant):
     """include_load_deformation = true: e(t) gains the Fourier series of delta(t) = F0 / k(t)."""
-    d = load_design(design_variant({("excitation", "include_load_deformation"): "true"}, name="delta"))
+    d = load_design(design_variant({("excitation", "include_load_deformation"): "true", **TABLE2}, name="delta"))
     ex = excitation_stage.compute(d, {}, InlineContext())
     r = dm.physical_reading(d, ex)
     m = r.model
