@@ -79,7 +79,15 @@ def main(argv=None):
         print(f"{name:<44} {r['ns_per_step_median']:6.1f} ns/step   1 s simulated: {r['median_s'] * 1e3:7.1f} ms "
               f"(min {r['min_s'] * 1e3:.1f}, max {r['max_s'] * 1e3:.1f})")
 
-    design = load_design(ROOT / "designs" / "paper.toml")
+    # the study on the paper's Table 2 stiffness (the default design takes it from FE)
+    import re
+    import tempfile
+    text = re.sub(r'(?m)^stiffness_source = .*$', 'stiffness_source = "paper-table2"',
+                  (ROOT / "designs" / "paper.toml").read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "paper.toml"
+        path.write_text(text)
+        design = load_design(path)
     excitation = excitation_stage.compute(design, {}, InlineContext())
     res = {}
 
