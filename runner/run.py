@@ -47,10 +47,10 @@ def dry_run(design, stages, cache, force=None):
     return out
 
 
-def _write_results(st, module, result, design, key, results_root: Path) -> str:
+def _write_results(st, module, result, design, key, results_root: Path, rewrite=False) -> str:
     final = results_root / design.name / st.name
     stamp = final / "stage.json"
-    if stamp.is_file() and json.loads(stamp.read_text()).get("key") == key:
+    if not rewrite and stamp.is_file() and json.loads(stamp.read_text()).get("key") == key:
         return str(final)
     tmp = atomic.new_tmp_dir(final)
     module.write(result, tmp, design)
@@ -85,7 +85,8 @@ def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=
                 cache.store(st.name, key, result, mans[st.name], design.name)
                 rep.items_computed, rep.items_cached = ctx.items_computed, ctx.items_cached
             cache.remember(st.name, mans[st.name], design.name)
-            rep.results_dir = _write_results(st, module, result, design, key, Path(results_root))
+            rep.results_dir = _write_results(st, module, result, design, key, Path(results_root),
+                                             rewrite=forced)
             rep.seconds = time.perf_counter() - t0
             results[st.name] = result
             reports.append(rep)
