@@ -214,6 +214,8 @@ def write(result, outdir, design):
                         f"{r['ellipse_a_m'][i]:.6e}", f"{r['ellipse_b_m'][i]:.6e}", int(r["iterations"][i]),
                         int(r["in_contact"][i])])
     _plot(r, outdir / "stiffness.png")
+    from .mesh_figure import mesh_picture
+    mesh_picture(r["bodies"], outdir / "mesh.png")
     _write_vtu(r, outdir)
 
 
