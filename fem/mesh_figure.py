@@ -23,6 +23,8 @@ def mesh_picture(bodies, path):
     import matplotlib.pyplot as plt
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+    from geometry.pair_figure import cube_axes_mm
+
     fig = plt.figure(figsize=(12, 5.5))
     light = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
     for k, body in enumerate(bodies):
@@ -36,13 +38,7 @@ def mesh_picture(bodies, path):
         ax.add_collection3d(Poly3DCollection(P, facecolors=shade[:, None] * np.array([0.75, 0.8, 0.9]),
                                              edgecolors=(0.1, 0.1, 0.2, 0.35), linewidths=0.15))
         lo, hi = X.min(axis=0), X.max(axis=0)
-        c, half = 0.5 * (lo + hi), 0.5 * np.max(hi - lo)
-        ax.set_xlim(c[0] - half, c[0] + half)
-        ax.set_ylim(c[1] - half, c[1] + half)
-        ax.set_zlim(c[2] - half, c[2] + half)
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y (mm)")
-        ax.set_zlabel("z (mm)")
+        cube_axes_mm(ax, 0.5 * (lo + hi), 0.5 * np.max(hi - lo))
         ax.set_title(f"{body['which']}: {tri.shape[0]} boundary triangles, {body['t'].shape[1]} tetrahedra")
     fig.suptitle("FE meshes (body frames), refined along the contact path")
     fig.tight_layout()

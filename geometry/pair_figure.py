@@ -53,14 +53,14 @@ def _draw(ax, teeth, contact_point, normal, Poly3DCollection):
     n = np.asarray(normal)
     ax.scatter(*K, color="k", s=25, depthshade=False, zorder=10)
     ax.quiver(*K, *(8 * n), color="k", zorder=10)
-    centre = K
-    half = 0.6 * np.max(np.ptp(teeth["pinion"].vertices * 1e3, axis=0))
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_zlabel("z (mm)")
+    cube_axes_mm(ax, K, 0.6 * np.max(np.ptp(teeth["pinion"].vertices * 1e3, axis=0)))
+
+
+def cube_axes_mm(ax, centre, half):
+    """Equal-scale 3D axes (mm) spanning ``centre +- half`` on each axis."""
+    for axis, c in zip("xyz", centre):
+        getattr(ax, f"set_{axis}lim")(c - half, c + half)
+        getattr(ax, f"set_{axis}label")(f"{axis} (mm)")
 
 
 def export_solids(gp, outdir: Path):

@@ -10,11 +10,11 @@ import datetime
 import importlib
 import platform
 import subprocess
-from importlib import metadata
 from pathlib import Path
 
 from runner import registry
 from runner.atomic import write_json, write_text
+from runner.cache import library_versions
 
 from .units import fmt, split_unit
 
@@ -73,13 +73,7 @@ def _display_path(path) -> str:
 
 def compute(design, inputs, ctx):
     """Collect the headline numbers of every upstream stage (no physics here)."""
-    versions = {}
-    for name in LIBRARIES:
-        try:
-            versions[name] = metadata.version(name)
-        except metadata.PackageNotFoundError:
-            versions[name] = "absent"
-    versions["python"] = platform.python_version()
+    versions = dict(library_versions(LIBRARIES), python=platform.python_version())
     return dict(
         stages=list(inputs),
         summaries={name: _summary_of(name, res) for name, res in inputs.items()},
