@@ -30,7 +30,9 @@ SECTIONS = {
     "stiffness": ("Single-pair mesh stiffness by FE contact",
                   "Quadratic-tetrahedron meshes of one tooth pair, frictionless contact with the "
                   "contact zone found by the solver, the pinion bore on a rigid hub loaded by the "
-                  "design torque; K = F / delta at each position."),
+                  "design torque; K = F / delta at each position. The maximum pressure is a contact-cell "
+                  "value: where the pinion tip edge cuts the contact ellipse it grows with refinement "
+                  "and is not a converged stress (docs/fem.md, results/validation)."),
     "excitation": ("Comprehensive mesh stiffness, transmission error and backlash",
                    "The single-pair curve superposed over the tooth pitch (or the paper's Table 2), "
                    "its Fourier fit, the static transmission error and the backlash dead zone."),
