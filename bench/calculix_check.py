@@ -16,7 +16,6 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import replace
 from pathlib import Path
 
 for _k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
@@ -37,26 +36,11 @@ def main(argv=None):
     ccx = shutil.which("ccx")
     from design import load_design
     from fem import calculix, stage
-    from fem import mesh_stiffness as MS
-    from geometry import tca
     from geometry.placement import gear_transform, pinion_transform
     from skfem import MeshTet2
-    design = load_design(args.design)
-    gp = stage._pair(design)
-    phi_all = stage._fe_positions(design, gp)
-    _, paths, spec, a, b, F = stage._path_and_spec(design, gp, phi_all)
-    spec = replace(spec, h_contact=args.factor * float(np.min(b)), h_max=5e-3)
-    E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
-    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
-    bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
-    cs = tca.contact_states(gp, phi_all, strict=False)
-    inside = np.flatnonzero(MS._inside_member(gp, "pinion", cs.point_pinion, 1e-3)
-                            & MS._inside_member(gp, "gear", cs.point_gear, 1e-3))
-    i = int(inside[len(inside) // 3])
-    phi = float(phi_all[i])
-    s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand)
-    s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)
-    r = MS.solve_position(gp, phi, s1, s2, T, E, nu, stage.GRID_SPACING_FACTOR * spec.h_contact)
+    case = stage.one_position(load_design(args.design), args.factor)
+    gp, bodies, r, cs, i, phi = case["gp"], case["bodies"], case["res"], case["cs"], case["i"], case["phi"]
+    E, nu, T, a = case["E"], case["nu"], case["T"], case["a"]
     print(f"position {i}: phi = {np.degrees(phi):.2f} deg, this code: K = {r['K_N_per_m']:.4e} N/m, "
           f"rotation {r['rotation_rad']:.6e} rad, T = {T} N m, DOFs {bodies[0]['n_dofs']} + {bodies[1]['n_dofs']}")
     members = []

@@ -25,6 +25,8 @@ from .tooth_mesh import MeshSpec, contact_path_body, estimate_dofs, mesh_spec
 #: PARDISO factor memory per DOF of a P2 tooth mesh [bytes] (notes: 67k DOFs 1.4 GB, 238k 6.0 GB)
 PARDISO_BYTES_PER_DOF = 25e3
 GRID_SPACING_FACTOR = 0.5     # contact grid cell / element size on the path
+CANDIDATE_FACTOR = 2.2        # flank nodes within 2.2 x the largest Hertz semi-axis (+ 2 elements) of the path
+RESTRICT_FACTOR = 1.6         # a position uses the candidates within 1.6 x that radius of its contact point
 N_SUB = 3                     # sub-points per cell side
 N_PATH = 65
 
@@ -58,6 +60,45 @@ def _fe_positions(design, gp, tca_result=None):
         return np.asarray(tca_result["fe_positions_rad"], float)
     from geometry import tca
     return tca.fe_positions(gp, design.fe.positions, design.fe.engagement_rad)
+
+
+def candidate_radius(a, spec) -> float:
+    """Radius [m] around the contact path whose flank nodes get influence solves."""
+    return CANDIDATE_FACTOR * float(np.max(a)) + 2 * spec.h_contact
+
+
+def position_surfaces(bodies, cs, i, cand):
+    """Both bodies' candidate flank surfaces restricted to position ``i`` of the contact states."""
+    return (MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], RESTRICT_FACTOR * cand),
+            MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], RESTRICT_FACTOR * cand))
+
+
+def one_position(design, contact_size_factor, h_max=5e-3, i=None, spacing=None) -> dict:
+    """Mesh both teeth at h = contact_size_factor x (smallest Hertz b) and solve one position.
+
+    ``i`` defaults to the position a third into those whose contact point lies inside both
+    teeth; ``spacing`` (contact grid cell, m) to GRID_SPACING_FACTOR x h. For the tests and the
+    CalculiX check, which compare single positions across meshes and solvers.
+    """
+    from dataclasses import replace
+    from geometry import tca
+    gp = _pair(design)
+    phi_all = _fe_positions(design, gp)
+    _, paths, spec, a, b, F = _path_and_spec(design, gp, phi_all)
+    spec = replace(spec, h_contact=contact_size_factor * float(np.min(b)), h_max=h_max)
+    E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
+    cand = candidate_radius(a, spec)
+    bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
+    cs = tca.contact_states(gp, phi_all, strict=False)
+    if i is None:
+        inside = np.flatnonzero(MS._inside_member(gp, "pinion", cs.point_pinion, 1e-3)
+                                & MS._inside_member(gp, "gear", cs.point_gear, 1e-3))
+        i = int(inside[len(inside) // 3])
+    spacing = GRID_SPACING_FACTOR * spec.h_contact if spacing is None else spacing
+    s = position_surfaces(bodies, cs, i, cand)
+    res = MS.solve_position(gp, float(phi_all[i]), *s, T, E, nu, spacing)
+    return dict(design=design, gp=gp, bodies=bodies, res=res, s=s, i=i, phi=float(phi_all[i]), cs=cs,
+                E=E, nu=nu, T=T, spacing=spacing, F_nominal=F, a=a)
 
 
 def memory_estimate(dofs: int) -> float:
@@ -135,7 +176,7 @@ def compute(design, inputs, ctx):
     E, nu = design.material.youngs_modulus_Pa, design.material.poisson_ratio
     T = design.load.torque_pinion_N_m
     _, paths, spec, a, b, F_nom = _path_and_spec(design, gp, phi_fe)
-    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
+    cand = candidate_radius(a, spec)
     ctx.log(f"h on the path {spec.h_contact * 1e3:.3f} mm, band {spec.band * 1e3:.2f} mm, "
             f"{len(phi_fe)} positions, nominal force {F_nom:.0f} N")
     bodies = ctx.map_items(body_item, [dict(gp=gp, which=w, path=paths[w], spec=spec, E=E, nu=nu,
@@ -146,10 +187,9 @@ def compute(design, inputs, ctx):
     spacing = GRID_SPACING_FACTOR * spec.h_contact
     items = []
     for i, p in enumerate(phi_fe):
+        s1, s2 = position_surfaces(bodies, cs, i, cand)
         items.append(dict(gp=gp, phi=float(p), torque=T, E=E, nu=nu, spacing=spacing,
-                          max_iter=design.fe.max_active_set_iterations,
-                          s1=MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand),
-                          s2=MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)))
+                          max_iter=design.fe.max_active_set_iterations, s1=s1, s2=s2))
     pos = ctx.map_items(position_item, items, keys=[f"pos-{i:03d}" for i in range(len(items))],
                         desc="contact positions")
     light = [{k: v for k, v in bd.items() if k != "surface"} for bd in bodies]

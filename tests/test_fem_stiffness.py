@@ -13,7 +13,6 @@ import pipeline
 from design import DesignError, load_design
 from fem import mesh_stiffness as MS
 from fem import stage
-from geometry import tca
 
 from conftest import PAPER
 
@@ -22,25 +21,7 @@ COARSE = {("mesh", "contact_size_factor"): "1.2", ("mesh", "size_max_mm"): "5.0"
 
 @pytest.fixture(scope="module")
 def pair():
-    design = load_design(PAPER)
-    gp = stage._pair(design)
-    phi_all = stage._fe_positions(design, gp)
-    _, paths, spec, a, b, F = stage._path_and_spec(design, gp, phi_all)
-    from dataclasses import replace
-    spec = replace(spec, h_contact=1.2 * float(np.min(b)), h_max=5e-3)
-    E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
-    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
-    bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
-    cs = tca.contact_states(gp, phi_all, strict=False)
-    inside = np.flatnonzero(MS._inside_member(gp, "pinion", cs.point_pinion, 1e-3)
-                            & MS._inside_member(gp, "gear", cs.point_gear, 1e-3))
-    i = int(inside[len(inside) // 3])
-    s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand)
-    s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)
-    spacing = stage.GRID_SPACING_FACTOR * spec.h_contact
-    res = MS.solve_position(gp, float(phi_all[i]), s1, s2, T, E, nu, spacing)
-    return dict(design=design, gp=gp, bodies=bodies, res=res, s=(s1, s2), phi=float(phi_all[i]),
-                E=E, nu=nu, T=T, spacing=spacing, F_nominal=F)
+    return stage.one_position(load_design(PAPER), 1.2)
 
 
 @pytest.mark.slow
@@ -115,16 +96,7 @@ def test_coarse_variant_preflight_passes(design_variant):
 @pytest.mark.slow
 def test_independent_coarser_mesh_gives_the_same_stiffness(pair):
     """Second method: both teeth meshed again, independently, at h = 1.6 b (vs 1.2 b)."""
-    from dataclasses import replace
-    design, gp = pair["design"], pair["gp"]
-    phi_all = stage._fe_positions(design, gp)
-    _, paths, spec, a, b, _ = stage._path_and_spec(design, gp, phi_all)
-    spec = replace(spec, h_contact=1.6 * float(np.min(b)), h_max=5e-3)
-    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
-    bodies = [MS.prepare_body(gp, w, paths[w], spec, pair["E"], pair["nu"], cand) for w in ("pinion", "gear")]
-    assert bodies[0]["n_dofs"] < 0.8 * pair["bodies"][0]["n_dofs"]
-    cs = tca.contact_states(gp, np.array([pair["phi"]]))
-    s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[0], 1.6 * cand)
-    s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[0], 1.6 * cand)
-    r = MS.solve_position(gp, pair["phi"], s1, s2, pair["T"], pair["E"], pair["nu"], pair["spacing"])
+    coarse = stage.one_position(pair["design"], 1.6, i=pair["i"], spacing=pair["spacing"])
+    assert coarse["bodies"][0]["n_dofs"] < 0.8 * pair["bodies"][0]["n_dofs"]
+    r = coarse["res"]
     assert r["K_N_per_m"] == pytest.approx(pair["res"]["K_N_per_m"], rel=0.02)
