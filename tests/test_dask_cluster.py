@@ -1,13 +1,10 @@
 """The FE positions on a local Dask cluster (``--dask-scheduler``) give the same stiffness as the
 same positions run inline: the executor changes where items run, never what they compute."""
 import csv
-import os
-import subprocess
-import sys
 
 import pytest
 
-from conftest import PAPER, ROOT, edit_toml
+from conftest import run_pipeline, write_variant
 
 COARSE = {("mesh", "contact_size_factor"): "1.2", ("mesh", "size_max_mm"): "5.0", ("fe", "positions"): "4",
           ("excitation", "stiffness_source"): '"fe"'}
@@ -21,20 +18,10 @@ def stiffness_csv(root):
 @pytest.mark.slow
 def test_positions_on_a_local_dask_cluster_match_inline(tmp_path):
     distributed = pytest.importorskip("distributed")
-    text = PAPER.read_text().replace('name = "paper"', 'name = "dask"', 1)
-    for (table, key), value in COARSE.items():
-        text = edit_toml(text, table, key, value)
-    design = tmp_path / "dask.toml"
-    design.write_text(text)
-    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    design = write_variant(tmp_path, COARSE, name="dask")
 
     def run(where, *extra):
-        proc = subprocess.run([sys.executable, str(ROOT / "pipeline.py"), "--design", str(design), "--stage",
-                               "stiffness", "--quiet", "--cache-dir", str(where / "cache"),
-                               "--results-dir", str(where / "results"), *extra],
-                              capture_output=True, text=True, timeout=900, env=env, cwd=tmp_path)
-        assert proc.returncode == 0, proc.stdout + proc.stderr
-        return proc.stdout
+        return run_pipeline(where, "--design", str(design), "--stage", "stiffness", *extra)
 
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:

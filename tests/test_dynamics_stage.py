@@ -16,7 +16,7 @@ from dynamics import readings as R
 from dynamics import sensitivity_stage, stage
 from excitation import stage as excitation_stage
 
-from conftest import PAPER, edit_toml
+from conftest import write_variant
 
 
 class InlineContext:
@@ -38,9 +38,7 @@ TABLE2 = {("excitation", "stiffness_source"): '"paper-table2"'}   # these tests 
 
 @pytest.fixture(scope="module")
 def paper_design(tmp_path_factory):
-    path = tmp_path_factory.mktemp("table2") / "paper.toml"
-    path.write_text(edit_toml(PAPER.read_text(), "excitation", "stiffness_source", '"paper-table2"'))
-    return load_design(path)
+    return load_design(write_variant(tmp_path_factory.mktemp("table2"), TABLE2, name="paper"))
 
 
 @pytest.fixture(scope="module")

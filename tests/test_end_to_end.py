@@ -12,13 +12,11 @@ import csv
 import json
 import math
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from conftest import PAPER, ROOT, edit_toml
+from conftest import ROOT, edit_toml, run_pipeline, stage_statuses, write_variant
 
 REFERENCE = ROOT / "tests" / "reference" / "coarse_chain.json"
 COARSE = {
@@ -42,28 +40,11 @@ TOLERANCE = {
 }
 
 
-def run_cli(tmp, *args):
-    cmd = [sys.executable, str(ROOT / "pipeline.py"), "--cache-dir", str(tmp / "cache"),
-           "--results-dir", str(tmp / "results"), "--quiet", *args]
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp, timeout=1500)
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return proc.stdout
-
-
-def statuses(stdout):
-    return {p[0]: p[1] for p in (ln.split() for ln in stdout.splitlines())
-            if len(p) >= 2 and p[1] in ("computed", "cached")}
-
-
 @pytest.fixture(scope="module")
 def chain(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("e2e")
-    text = PAPER.read_text().replace('name = "paper"', 'name = "coarse"', 1)
-    for (table, key), value in COARSE.items():
-        text = edit_toml(text, table, key, value)
-    design = tmp / "coarse.toml"
-    design.write_text(text)
-    first = run_cli(tmp, "--design", str(design), "--jobs", "2")
+    design = write_variant(tmp, COARSE, name="coarse")
+    first = run_pipeline(tmp, "--design", str(design), "--jobs", "2")
     root = tmp / "results" / "coarse"
     summaries = {st: json.loads((root / st / "summary.json").read_text())
                  for st in ("tca", "stiffness", "excitation", "dynamics", "sensitivity")}
@@ -109,9 +90,9 @@ def test_superposition_and_load_identities(chain):
 @pytest.mark.slow
 def test_rerun_is_cached_and_dynamics_edit_reruns_only_downstream(chain):
     tmp, design = chain["tmp"], chain["design"]
-    again = statuses(run_cli(tmp, "--design", str(design)))
+    again = stage_statuses(run_pipeline(tmp, "--design", str(design)))
     assert set(again.values()) == {"cached"}, again
     design.write_text(edit_toml(design.read_text(), "dynamics", "damping_ratio", "0.07"))
-    st = statuses(run_cli(tmp, "--design", str(design)))
+    st = stage_statuses(run_pipeline(tmp, "--design", str(design)))
     assert st["tca"] == st["stiffness"] == st["excitation"] == "cached", st
     assert st["dynamics"] == st["sensitivity"] == st["report"] == "computed", st
