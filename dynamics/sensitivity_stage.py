@@ -76,11 +76,7 @@ def _reading_summary(result, name):
 
 def summary(result) -> dict:
     """summary.json: the physical reading's tables at the top level, the others nested by name."""
-    s = _reading_summary(result, R.PHYSICAL)
-    for name in result["reading_order"]:
-        if name != R.PHYSICAL:
-            s[name] = _reading_summary(result, name)
-    s["readings"] = list(result["reading_order"])
+    s = dynamics_stage.nest_readings(result, _reading_summary)
     s["max_abs_relative_deviation_vs_paper"] = {
         name: {p: result["comparison"][name][p]["max_abs_deviation"] for p in result["parameters"]}
         for name in result["reading_order"]}

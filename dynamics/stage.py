@@ -121,14 +121,22 @@ def _headline(result, name):
     return h
 
 
-def summary(result) -> dict:
-    """summary.json: the physical reading at the top level, the other readings nested by name."""
-    s = _headline(result, R.PHYSICAL)
+def nest_readings(result, per_reading) -> dict:
+    """``per_reading(result, name)`` of the physical reading at the top level, the other
+    readings nested under their names, and the list of readings (the summary.json layout of
+    the dynamics and sensitivity stages)."""
+    s = per_reading(result, R.PHYSICAL)
     for name in result["reading_order"]:
         if name != R.PHYSICAL:
-            s[name] = _headline(result, name)
-    s["paper_reported"] = {"x_rms_m": result["paper"]["x_rms_m"], "F_rms_N": result["paper"]["F_rms_N"]}
+            s[name] = per_reading(result, name)
     s["readings"] = list(result["reading_order"])
+    return s
+
+
+def summary(result) -> dict:
+    """summary.json: the physical reading at the top level, the other readings nested by name."""
+    s = nest_readings(result, _headline)
+    s["paper_reported"] = {"x_rms_m": result["paper"]["x_rms_m"], "F_rms_N": result["paper"]["F_rms_N"]}
     return s
 
 
