@@ -79,7 +79,8 @@ def compute(design, inputs, ctx):
     return out
 
 
-def _summary(r):
+def summary(r):
+    """summary.json: the excitation's headline numbers (SI, unit-suffixed keys)."""
     k = r["k_fit"]
     s = dict(stiffness_source=r["source"],
              stiffness_mean_N_per_m=float(r["a"][0]),
@@ -113,7 +114,7 @@ def fourier_markdown(result) -> str:
 
 def write(result, outdir, design):
     from . import plots
-    write_json(outdir / "summary.json", _summary(result))
+    write_json(outdir / "summary.json", summary(result))
     with open(outdir / "fourier_coefficients.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["order", "a_N_per_m", "b_N_per_m", "paper_table2_a_N_per_m", "paper_table2_b_N_per_m"])

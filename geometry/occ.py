@@ -187,12 +187,16 @@ def flank_deviation(gp: GearPairGeometry, which: str, built: dict, flank: str = 
             "max_interior_m": float(d_own[inner].max()) if inner.any() else float("nan")}
 
 
-def export(gp: GearPairGeometry, which: str, path, n_sections: int = 33, n_profile: int = 25) -> Path:
-    """Write the tooth sector to ``path``: ``.stl`` (trimesh surface) or ``.step``/``.stp`` (OCC)."""
+def export(gp: GearPairGeometry, which: str, path, n_sections: int = 33, n_profile: int = 25,
+           sections: dict | None = None) -> Path:
+    """Write the tooth sector to ``path``: ``.stl`` (trimesh surface) or ``.step``/``.stp`` (OCC).
+
+    ``sections`` may be passed from :func:`geometry.solids.tooth_sections` to avoid recomputing them.
+    """
     path = Path(path)
     suf = path.suffix.lower()
     if suf == ".stl":
-        mesh = _solids.tooth_trimesh(gp, which, n_sections, n_profile)
+        mesh = _solids.tooth_trimesh(gp, which, n_sections, n_profile, sections=sections)
         mesh.export(str(path))
         return path
     if suf in (".step", ".stp"):
@@ -203,7 +207,7 @@ def export(gp: GearPairGeometry, which: str, path, n_sections: int = 33, n_profi
             gmsh.option.setNumber("General.Terminal", 0)
         try:
             gmsh.model.add(f"{which}_tooth")
-            tooth_occ(gp, which, n_sections, n_profile)
+            tooth_occ(gp, which, n_sections, n_profile, sections=sections)
             gmsh.write(str(path))
             gmsh.model.remove()
         finally:

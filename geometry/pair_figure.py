@@ -8,26 +8,36 @@ import numpy as np
 
 from . import placement, solids
 
+MEMBERS = ("pinion", "gear")
+N_SECTIONS = 33
 
-def placed_teeth(gp, phi1):
+
+def member_sections(gp) -> dict:
+    """Exact transverse sections of both tooth sectors (the gear's take seconds: compute once
+    and pass them to :func:`tooth_pair` and :func:`export_solids`)."""
+    return {w: solids.tooth_sections(gp, w, N_SECTIONS) for w in MEMBERS}
+
+
+def placed_teeth(gp, phi1, sections=None):
     """Both tooth solids (trimesh) in the fixed frame at pinion angle phi1 [rad]."""
+    sections = sections or member_sections(gp)
     out = {}
-    for which in ("pinion", "gear"):
-        mesh = solids.tooth_trimesh(gp, which, n_sections=33)
+    for which in MEMBERS:
+        mesh = solids.tooth_trimesh(gp, which, N_SECTIONS, sections=sections[which])
         R, t = placement.body_transform(gp, which, phi1)
-        out[which] = mesh.copy()
-        out[which].vertices = placement.apply(R, t, mesh.vertices)
+        mesh.vertices = placement.apply(R, t, mesh.vertices)
+        out[which] = mesh
     return out
 
 
-def tooth_pair(gp, phi1, contact_point, normal, path):
+def tooth_pair(gp, phi1, contact_point, normal, path, sections=None):
     """Render the placed tooth pair (mm) with the contact point and normal to ``path`` (PNG)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    teeth = placed_teeth(gp, phi1)
+    teeth = placed_teeth(gp, phi1, sections)
     fig = plt.figure(figsize=(12, 5.5))
     views = ((90.0, -90.0, "along the pinion axis"), (20.0, -60.0, "oblique"))
     for k, (elev, azim, label) in enumerate(views):
@@ -63,7 +73,7 @@ def cube_axes_mm(ax, centre, half):
         getattr(ax, f"set_{axis}label")(f"{axis} (mm)")
 
 
-def export_solids(gp, outdir: Path):
+def export_solids(gp, outdir: Path, sections=None):
     """Each tooth sector as STL (trimesh) and STEP (OpenCASCADE) in its own body frame.
 
     OpenCASCADE's STEP writer prints transfer statistics on the C-level stdout; they are sent
@@ -71,14 +81,16 @@ def export_solids(gp, outdir: Path):
     """
     import os
     import sys
+    sections = sections or member_sections(gp)
     sys.stdout.flush()
     saved = os.dup(1)
     try:
         with open(os.devnull, "w") as null:
             os.dup2(null.fileno(), 1)
-            for which in ("pinion", "gear"):
+            for which in MEMBERS:
                 for suffix in (".stl", ".step"):
-                    solids.export(gp, which, Path(outdir) / f"{which}_tooth{suffix}")
+                    solids.export(gp, which, Path(outdir) / f"{which}_tooth{suffix}", N_SECTIONS,
+                                  sections=sections[which])
     finally:
         os.dup2(saved, 1)
         os.close(saved)

@@ -842,7 +842,8 @@ def tooth_occ(gp: GearPairGeometry, which: str, n_sections: int = 33, n_profile:
     return _tooth_occ(gp, which, n_sections, n_profile, sections)
 
 
-def export(gp: GearPairGeometry, which: str, path, n_sections: int = 33, n_profile: int = 25):
+def export(gp: GearPairGeometry, which: str, path, n_sections: int = 33, n_profile: int = 25,
+           sections: dict | None = None):
     """Write ``.stl`` (trimesh) or ``.step`` / ``.stp`` (OCC): see :func:`geometry.occ.export`."""
     from .occ import export as _export
-    return _export(gp, which, path, n_sections, n_profile)
+    return _export(gp, which, path, n_sections, n_profile, sections=sections)

@@ -174,6 +174,7 @@ def write(result, outdir, design):
     from . import pair_figure
     gp = GearPairGeometry(**r["geometry"])
     mid = len(r["phi_rad"]) // 2
+    sections = pair_figure.member_sections(gp)
     pair_figure.tooth_pair(gp, float(r["phi_rad"][mid]), r["contact_point_m"][mid], r["normal"][mid],
-                           outdir / "tooth_pair.png")
-    pair_figure.export_solids(gp, outdir)
+                           outdir / "tooth_pair.png", sections)
+    pair_figure.export_solids(gp, outdir, sections)

@@ -43,14 +43,9 @@ SECTIONS = {
 }
 
 
-def _after(design):
-    return tuple(s.name for s in registry.STAGES if s.name != "report"
-                 and (s.name not in ("tca", "stiffness") or design.excitation.stiffness_source == "fe"))
-
-
 def _summary_of(stage_name, result):
     module = importlib.import_module(registry.get(stage_name).module)
-    fn = getattr(module, "summary", None) or getattr(module, "_summary", None)
+    fn = getattr(module, "summary", None)
     return fn(result) if fn else None
 
 

@@ -41,8 +41,7 @@ def _excitation_after(design):
 
 
 def _report_after(design):
-    return ("tca", "stiffness", "excitation", "dynamics", "sensitivity")[
-        0 if design.excitation.stiffness_source == "fe" else 2:]
+    return _excitation_after(design) + ("excitation", "dynamics", "sensitivity")
 
 
 _NUM = ("numpy", "scipy")
