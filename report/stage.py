@@ -130,8 +130,8 @@ def render(result, root: Path, design_text: str, date: str) -> str:
            result["design_description"], "",
            f"- run date: {date}",
            f"- design file: `{result['design_path']}` (hash `{result['design_hash'][:16]}`)",
-           f"- tool commit: `{_git_commit()}`; Python {v.pop('python')}",
-           "- libraries: " + ", ".join(f"{k} {val}" for k, val in v.items()),
+           f"- tool commit: `{_git_commit()}`; Python {v['python']}",
+           "- libraries: " + ", ".join(f"{k} {val}" for k, val in v.items() if k != "python"),
            f"- stages: {', '.join(result['stages'])}", "",
            "## Design", "",
            "Every value the run used; `ASSUMED` marks a value the paper leaves open, with its reason.", "",
@@ -157,7 +157,6 @@ def write(result, outdir, design):
     outdir = Path(outdir)
     root = outdir.parent
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    text = render(dict(result, versions=dict(result["versions"])), root,
-                  Path(design.path).read_text(), date)
+    text = render(result, root, Path(design.path).read_text(), date)
     write_text(root / "report.md", text)
     write_json(outdir / "summary.json", summary(result))
