@@ -212,7 +212,7 @@ def _read_back(gmsh, order: int, projectors: dict) -> VolumeMesh:
         lo, hi = np.minimum(a, b).ravel(), np.maximum(a, b).ravel()
         mids = enodes[:, 4:].ravel()
         key_g = lo * nv + hi
-        key_s = edges.min(axis=0) * nv + edges.max(axis=0)
+        key_s = edges.min(axis=0).astype(np.int64) * nv + edges.max(axis=0)
         order_g = np.argsort(key_g)
         pos = np.searchsorted(key_g[order_g], key_s)
         mid_of_edge = mids[order_g[pos]]
@@ -230,7 +230,8 @@ def _read_back(gmsh, order: int, projectors: dict) -> VolumeMesh:
     mesh = MeshTet2(doflocs, m2.t)
 
     # physical surface groups -> facets and P2 nodes
-    f_sorted = np.sort(mesh.facets, axis=0)
+    # int64 keys: skfem's int32 indices overflow in nv^3 beyond ~1290 vertices
+    f_sorted = np.sort(mesh.facets, axis=0).astype(np.int64)
     key_f = (f_sorted[0] * nv + f_sorted[1]) * nv + f_sorted[2]
     f_order = np.argsort(key_f)
     facets, nodes = {}, {}
