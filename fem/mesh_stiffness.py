@@ -9,17 +9,20 @@ places both bodies rigidly at the TCA configuration and solves a small contact p
 * contact grid: square cells in the tangent plane at the TCA contact point K, axes along
   the principal relative-curvature directions, covering 1.5 x the Hertz ellipse; each cell
   has n_sub^2 sub-points;
-* gaps from the ANALYTIC flanks: the line through a sub-point along the common normal N
-  meets the pinion flank at K + s1 N and the gear flank at K + s2 N (Newton on the
-  surface equations), g0 = s2 - s1 (>= 0, 0 at K);
+* gaps from the ANALYTIC flanks (:func:`point_pairs`): the line through a sub-point along
+  the common normal N meets the pinion flank at x1, the line from x1 along the pinion's
+  normal meets the gear flank at x2 (Newton on the surface equations); g0 >= 0 (0 at K)
+  is the gap along the gear's local normal nu(x2). Displacements close a gap by their
+  component along nu, and the contact force of a cell acts along nu (frictionless);
 * the pinion bore sits on a rigid hub whose rotation theta is the extra unknown: a point
-  x closes its gap by theta (e_z x x) . N = theta m(x); the gear rim is clamped;
+  x closes its gap by theta (e_z x x) . nu = theta m(x); the gear rim is clamped;
 * the torque condition m . lambda = T (T = [load] torque_pinion) fixes theta;
   complementarity solved by the primal-dual active set (fem.contact).
 
 Results per position: rotation theta (from the zero-load first-contact position, which is
-the TCA configuration), normal force F = sum lambda, delta = R theta with R the TCA lever
-arm k . (K x N), K = F / delta, contact area, ellipse, max pressure, iterations.
+the TCA configuration), delta = R theta with R the TCA lever arm k . (K x N), the normal
+load F = T / R, K = F / delta = T / (R^2 theta), contact area, ellipse, max pressure,
+iterations; also the contact forces' resultant along N and their sum.
 
 SI units throughout.
 """
@@ -119,15 +122,16 @@ def _surface(d: dict) -> ContactSurface:
 
 # ------------------------------------------------------------------ analytic gaps
 def _line_surface(gp, name, R, t, Q, N, th0, u0, iters=12):
-    """Intersections of the lines Q + s N (fixed frame, Q (M, 3)) with a flank in body (R, t).
+    """Intersections of the lines Q + s N (fixed frame, Q (M, 3), N (3,) or (M, 3)) with a flank
+    in body (R, t).
 
     Newton on r(theta, u) - s n_b = q_b; returns body-frame points (M, 3), s (M,), outward
-    normals (M, 3), and theta, u.
+    normals (M, 3), and theta, u (scalars or (M,) starting values th0, u0).
     """
     q = (Q - t) @ R            # body frame: R^T (Q - t)
-    nb = R.T @ N
-    th = np.full(Q.shape[0], th0, float)
-    u = np.full(Q.shape[0], u0, float)
+    nb = np.asarray(N, float) @ R
+    th = np.broadcast_to(np.asarray(th0, float), Q.shape[:1]).copy()
+    u = np.broadcast_to(np.asarray(u0, float), Q.shape[:1]).copy()
     s = np.zeros(Q.shape[0])
     for _ in range(iters):
         r, n, rt, ru = S.flank_derivatives(gp, name, th, u)
@@ -140,6 +144,32 @@ def _line_surface(gp, name, R, t, Q, N, th0, u0, iters=12):
             break
     r, n = S.flank(gp, name, th, u)
     return r, s, n, th, u
+
+
+def point_pairs(gp, phi1, Q, N, params, delta2=0.0):
+    """Pinion / gear point pairs of the contact grid at pinion angle ``phi1``.
+
+    The line Q + s N meets the pinion flank at x1 (body frame; s1, outward normal n1); the
+    line from there along n1 meets the gear flank at x2 (body frame). The pair's direction
+    nu is the gear's inward normal at x2 (fixed frame) and g >= 0 the gap along it (the
+    distance along n1 times nu . n1): a displacement w of x1 relative to x2 closes g by
+    w . nu to first order, exactly. Using the common normal N instead is right only at the
+    contact point: over a +-2 mm patch on the 6 mm profile arc the normals turn by ~0.3 rad,
+    the hub rotation slides the flank ~0.2 mm along itself, and w . N misses a gap tilt of
+    ~10 um/mm, which moved the contact ~0.6 mm and put K 11 % below CalculiX (docs/fem.md).
+
+    ``params`` are the TCA surface parameters (theta1, u1, theta2, u2) at the contact point
+    (Newton start values), ``delta2`` the gear's transmission error [rad].
+    Returns x1, s1, n1 (body frame), x2 (body frame), nu (fixed frame), g.
+    """
+    R1, t1 = pinion_transform(gp, phi1)
+    R2, t2 = gear_transform(gp, phi1, float(delta2))
+    th1, u1, th2, u2 = params
+    x1, s1, n1, _, _ = _line_surface(gp, FLANK_NAME["pinion"], R1, t1, Q, N, th1, u1)
+    d = n1 @ R1.T
+    x2, g_d, n2, _, _ = _line_surface(gp, FLANK_NAME["gear"], R2, t2, x1 @ R1.T + t1, d, th2, u2)
+    nu = -(n2 @ R2.T)
+    return x1, s1, n1, x2, nu, g_d * np.einsum("ij,ij->i", nu, d)
 
 
 def _inside_member(gp, which, r, margin=0.0):
@@ -195,9 +225,8 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
     Q = K + grid.sub[0][:, None] * e1 + grid.sub[1][:, None] * e2
     R1, t1 = pinion_transform(gp, phi1)
     R2, t2 = gear_transform(gp, phi1, float(cs.transmission_error[0]))
-    th1, u1, th2, u2 = cs.params[0, :4]
-    x1, s1, n1, _, _ = _line_surface(gp, FLANK_NAME["pinion"], R1, t1, Q, N, th1, u1)
-    x2, s2, n2, _, _ = _line_surface(gp, FLANK_NAME["gear"], R2, t2, Q, N, th2, u2)
+    x1, s1, n1, x2, nu, g_nu = point_pairs(gp, phi1, Q, N, cs.params[0, :4], cs.transmission_error[0])
+    s2 = s1 + g_nu
     nsub2 = n_sub ** 2
     ok = _inside_member(gp, "pinion", x1) & _inside_member(gp, "gear", x2) & np.isfinite(s1 + s2)
     S1, S2 = _surface(surf1), _surface(surf2)
@@ -218,7 +247,7 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
         cell_ok = okc.all(axis=1)
         sel = np.repeat(cell_ok, nsub2)
     counts = okc[cell_ok].sum(axis=1) if partial_cells else np.full(int(cell_ok.sum()), nsub2)
-    x1, x2, s1, s2, n1, Qs = x1[sel], x2[sel], s1[sel], s2[sel], n1[sel], Q[sel]
+    x1, x2, s1, s2, n1, Qs, nu, g_nu = x1[sel], x2[sel], s1[sel], s2[sel], n1[sel], Q[sel], nu[sel], g_nu[sel]
     uv = grid.uv[:, cell_ok]
     M = uv.shape[1]
     hz_d = dict(a_m=a_h, b_m=b_h, p0_Pa=float(np.ravel(hz["p0"])[0]),
@@ -227,14 +256,15 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
         return dict(n_cells=0, n_cells_dropped=int((~cell_ok).sum()), R_lever=R_lever, hertz=hz_d, K=K, N=N)
     rows = np.repeat(np.arange(M), counts)
     Avg = sp.csr_matrix((1.0 / counts[rows], (rows, np.arange(rows.size))), shape=(M, rows.size))
-    g0 = Avg @ (s2 - s1)
+    g0 = Avg @ g_nu
     # cell area on the pinion flank: covered fraction x projected area / cos(N, n1)
     cosang = np.abs(n1 @ (R1.T @ N))
     area = (counts / nsub2) * (Avg @ (spacing ** 2 / cosang))
     X1f = x1 @ R1.T + t1
-    m = Avg @ (np.cross(X1f, N) @ EZ)           # lever arm of each point for the pinion rotation
-    np1 = np.broadcast_to(R1.T @ N, x1.shape).T
-    np2 = np.broadcast_to(R2.T @ (-N), x2.shape).T
+    m = Avg @ (np.cross(X1f, nu) @ EZ)          # lever arm of each point for the pinion rotation
+    along_N = Avg @ (nu @ N)                     # a cell's force component along the common normal
+    np1 = (nu @ R1).T                            # contact force along nu, body frames
+    np2 = -(nu @ R2).T
     W1s = interpolation_matrix(S1, x1.T, np1)
     W2s = interpolation_matrix(S2, x2.T, np2)
     W1, W2 = Avg @ W1s, Avg @ W2s
@@ -245,7 +275,7 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
     _, _, _, d2 = locate_on_surface(S2, x2.T)
     return dict(half_extent=(grid_scale * a_h, grid_scale * b_h),
                 locate_max_m=float(max(d1.max(initial=0.0), d2.max(initial=0.0))), locate_d=(d1, d2), x_body=(x1, x2), C=C, g0=g0, m=m, area=area, uv=uv, cell=grid.cell, W=(W1, W2), border=border,
-                K=K, N=N, e=(e1, e2), R_lever=R_lever, hertz=hz_d,
+                K=K, N=N, e=(e1, e2), R_lever=R_lever, hertz=hz_d, along_N=along_N,
                 n_cells=M, n_cells_dropped=int((~cell_ok).sum()), kappa=cs.kappa[0], lever_arm_cells=m)
 
 
@@ -286,11 +316,12 @@ def solve_position(gp, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_
     theta = sol.approach
     R = cd["R_lever"]
     delta = R * theta
-    F = sol.force_N
+    F = torque / R                               # the normal load the torque transmits at the TCA lever arm
     W1, W2 = cd["W"]
     return dict(
         phi_rad=float(phi1), rotation_rad=float(theta), delta_m=float(delta), F_N=float(F),
         K_N_per_m=float(F / delta), torque_N_m=float(sol.load), lever_arm_m=float(R),
+        F_along_N_N=float(cd["along_N"] @ sol.lam_N), F_sum_N=float(sol.force_N),
         contact_area_m2=sol.area_m2, max_pressure_Pa=sol.max_pressure_Pa,
         ellipse_a_m=sol.ellipse["a_m"], ellipse_b_m=sol.ellipse["b_m"],
         pfit_a_m=sol.ellipse_pressure_fit["a_m"], pfit_b_m=sol.ellipse_pressure_fit["b_m"],
