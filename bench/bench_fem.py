@@ -1,11 +1,12 @@
 """Benchmark of the FE stiffness stage: timings, memory, mesh convergence.
 
-    python bench/bench_fem.py                    # convergence: 3 levels x 3 positions
+    python bench/bench_fem.py                    # convergence: levels 0.8 0.566 0.4 x 3 positions
     python bench/bench_fem.py --levels 1.0 0.7 0.5 --positions 3
     python bench/bench_fem.py --hertz            # Hertz validation table only
 
-Per level: mesh, assemble+factorise, influence time and DOFs of each body, time per
-position, peak RSS; K at the positions with Richardson extrapolation over the levels
+A level scales both element sizes of the design's [mesh] (contact path, far field) by
+factor / contact_size_factor. Per level: mesh, assemble+factorise, influence time and DOFs
+of each body, time per position, peak RSS; K at the positions with Richardson extrapolation over the levels
 (h ratio taken from the contact element sizes; order fitted when 3 levels are given).
 Set OMP/MKL threads to 1 (done here). Prints a table and writes bench/bench_fem.json.
 """
@@ -36,23 +37,25 @@ def run_level(design, factor, n_positions):
     from dataclasses import replace
     from fem import mesh_stiffness as MS
     from fem import stage
-    from fem.tooth_mesh import MeshSpec
     from geometry import tca
     gp = stage._pair(design)
     phi_all = stage._fe_positions(design, gp)
     _, paths, spec, a, b, F = stage._path_and_spec(design, gp, phi_all)
-    spec = replace(spec, h_contact=factor * float(np.min(b)))
+    h = factor * float(np.min(b))
+    # every size scales with the level: the far-field size alone moves K ~1 % from 4 to 2 mm
+    scale = factor / design.mesh.contact_size_factor
+    spec = replace(spec, h_contact=h, h_max=scale * spec.h_max)
     E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
-    cand = 2.2 * float(np.max(a)) + 2 * spec.h_contact
+    cand = stage.candidate_radius(a, spec)
     bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
     cs = tca.contact_states(gp, phi_all, strict=False)
-    # positions in contact, spread over the engagement
+    # positions spread over the engagement, the two ends left out (there the contact point
+    # sits on a tooth edge and the FE finds no contact at the coarse levels)
     rows = []
     inside = np.flatnonzero(MS._inside_member(gp, "pinion", cs.point_pinion, 1e-3)
                             & MS._inside_member(gp, "gear", cs.point_gear, 1e-3))
-    for i in inside[np.linspace(0, len(inside) - 1, n_positions).round().astype(int)]:
-        s1 = MS.restrict_surface(bodies[0]["surface"], cs.point_pinion[i], 1.6 * cand)
-        s2 = MS.restrict_surface(bodies[1]["surface"], cs.point_gear[i], 1.6 * cand)
+    for i in inside[np.linspace(0, len(inside) - 1, n_positions + 2)[1:-1].round().astype(int)]:
+        s1, s2 = stage.position_surfaces(bodies, cs, i, cand)
         r = MS.solve_position(gp, float(phi_all[i]), s1, s2, T, E, nu, stage.GRID_SPACING_FACTOR * spec.h_contact)
         rows.append({k: r[k] for k in ("phi_rad", "K_N_per_m", "delta_m", "F_N", "max_pressure_Pa",
                                         "contact_area_m2", "iterations", "n_active", "solve_s")})
@@ -86,7 +89,7 @@ def richardson(h, K):
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--design", default=str(Path(__file__).resolve().parent.parent / "designs" / "paper.toml"))
-    ap.add_argument("--levels", type=float, nargs="+", default=[1.0, 0.7, 0.5],
+    ap.add_argument("--levels", type=float, nargs="+", default=[0.8, 0.566, 0.4],
                     help="contact_size_factor of each level (element size / Hertz b)")
     ap.add_argument("--positions", type=int, default=3)
     ap.add_argument("--hertz", action="store_true")
@@ -131,8 +134,11 @@ def main(argv=None):
                 continue
             Kinf, p = richardson(h, K)
             errs = ", ".join(f"{100 * (k / Kinf - 1):+.2f} %" for k in K)
-            print(f"  phi {np.degrees(levels[0]['positions'][j]['phi_rad']):8.2f} deg: K_inf {Kinf:.4e} N/m, order {p:.2f}; levels {errs}")
-            levels[0].setdefault("richardson", []).append(dict(K_inf=Kinf, order=p, K=K))
+            d = np.diff(K)
+            kind = "monotone" if np.all(d < 0) or np.all(d > 0) else "oscillating: order 2 assumed"
+            print(f"  phi {np.degrees(levels[0]['positions'][j]['phi_rad']):8.2f} deg: K_inf {Kinf:.4e} N/m, "
+                  f"order {p:.2f} ({kind}); levels {errs}; spread {100 * (max(K) / min(K) - 1):.2f} %")
+            levels[0].setdefault("richardson", []).append(dict(K_inf=Kinf, order=p, K=K, kind=kind))
     Path(args.out).write_text(json.dumps(levels, indent=1, default=float))
 
 

@@ -31,7 +31,8 @@ def main(argv=None):
     ap.add_argument("--factor", type=float, default=1.2)
     ap.add_argument("--timeout", type=float, default=1800)
     ap.add_argument("--workdir", default=None)
-    ap.add_argument("--penalty", type=float, default=1e6, help="MPa/mm")
+    ap.add_argument("--penalty", type=float, default=1e8,
+                    help="contact penalty [MPa/mm]; 1e6 gave -0.7 %, 1e8 +0.7 % (docs/fem.md)")
     args = ap.parse_args(argv)
     ccx = shutil.which("ccx")
     from design import load_design
@@ -66,8 +67,12 @@ def main(argv=None):
         return 1
     Mz = calculix.read_moment(wd / "position.dat")
     dt = time.perf_counter() - t0
+    ours = sum(bd["timing"]["assemble_factorise_s"] + bd["timing"]["influence_s"] for bd in bodies) + r["solve_s"]
     print(f"CalculiX: reaction torque {Mz:.3f} N m at the same rotation ({dt:.0f} s); "
           f"K_ccx / K ~ T_ccx / T = {abs(Mz) / T:.4f}")
+    print(f"time on the same meshes (meshing excluded): CalculiX {dt:.1f} s, this code {ours:.1f} s "
+          f"(assemble + factorise + influence solves of both bodies + contact solve): ratio {dt / ours:.1f}; "
+          f"each further position costs this code {r['solve_s']:.2f} s")
     return 0
 
 
