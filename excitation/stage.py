@@ -23,11 +23,16 @@ def _from_fe(design, inputs):
     z1 = design.gear.teeth_pinion
     pitch = 2.0 * math.pi / z1
     phi_s, K_s = np.asarray(stiff["phi_rad"]), np.asarray(stiff["K_N_per_m"])
-    # meshing-in and meshing-out put the contact point on a tooth edge: zero stiffness there is
-    # the end of the pair's curve; a zero inside the window is a hole
+    # meshing-in and meshing-out put the contact point on a tooth edge (or, on the crossed-axes
+    # gear, on its face end where the flank is not the exact envelope): the zeros leading and
+    # trailing the curve are its ends; a zero between positions in contact is a hole
     bad = ~(np.isfinite(K_s) & (K_s > 0))
-    bad[[0, -1]] &= ~(np.asarray(K_s)[[0, -1]] == 0.0)
-    if bad.any():
+    carrying = np.flatnonzero(~bad)
+    if carrying.size:
+        ends = np.ones_like(bad)
+        ends[carrying[0]:carrying[-1] + 1] = False
+        bad &= ~(ends & (K_s == 0.0))
+    if bad.any() or not carrying.size:
         raise StageError("excitation", "the FE stage found no load-carrying contact at pinion angles "
                          + ", ".join(f"{math.degrees(p):.2f}" for p in phi_s[bad]) + " deg (inside the "
                          "engagement window); the single-pair curve would have holes. See "

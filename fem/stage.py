@@ -280,36 +280,40 @@ def _plot(r, path):
 
 
 def _write_vtu(r, outdir):
-    """One VTU per position: both teeth placed at the position (fixed frame), vertex fields."""
+    """One VTU per position: both teeth placed at the position (fixed frame), curved quadratic
+    tetrahedra (VTK tetra10: the C3D10 node order) with nodal fields on all P2 nodes."""
     import meshio
+    from skfem import MeshTet2
     from geometry.params import GearPairGeometry
     from geometry.placement import gear_transform, pinion_transform
+    from .calculix import c3d10_connectivity
     if r.get("geometry") is None:
         return
     gp = GearPairGeometry(**r["geometry"])
     vdir = outdir / "vtu"
     vdir.mkdir(exist_ok=True)
-    nv = [int(b["t"][:4].max()) + 1 for b in r["bodies"]]
+    conn = []
+    for b in r["bodies"]:
+        m = MeshTet2(b["doflocs"], b["t"])
+        conn.append(c3d10_connectivity(m.doflocs, m.t, m.t2e, m.edges, m.nvertices))
     for i, phi in enumerate(r["phi_rad"]):
         pts, cells, disp, vm, pres, body_id = [], [], [], [], [], []
         off = 0
         for k, b in enumerate(r["bodies"]):
             R, t = (pinion_transform(gp, phi) if k == 0 else
                     gear_transform(gp, phi, float(r["transmission_error_rad"][i])))
-            X = b["doflocs"][:, :nv[k]].T
-            pts.append(X @ R.T + t)
-            cells.append(b["t"][:4].T + off)
-            u = r["fields"][k]["displacement_m"][i][:nv[k]].astype(float)
-            disp.append(u @ R.T)
+            n = b["doflocs"].shape[1]
+            pts.append(b["doflocs"].T @ R.T + t)
+            cells.append(conn[k] + off)
+            disp.append(r["fields"][k]["displacement_m"][i].astype(float) @ R.T)
             vm.append(r["fields"][k]["von_mises_Pa"][i].astype(float))
-            p = np.zeros(nv[k])
+            p = np.zeros(n)
             nodes, val = r["pressure_nodes"][i][k]
-            m = nodes < nv[k]
-            p[nodes[m]] = val[m]
+            p[nodes] = val
             pres.append(p)
             body_id.append(np.full(b["t"].shape[1], k))
-            off += nv[k]
-        mesh = meshio.Mesh(np.vstack(pts), [("tetra", np.vstack(cells))],
+            off += n
+        mesh = meshio.Mesh(np.vstack(pts), [("tetra10", np.vstack(cells))],
                            point_data={"displacement_m": np.vstack(disp), "contact_pressure_Pa": np.concatenate(pres)},
                            cell_data={"von_mises_Pa": [np.concatenate(vm)], "body": [np.concatenate(body_id)]})
         mesh.write(vdir / f"position_{i:03d}.vtu")

@@ -96,3 +96,21 @@ def test_rerun_is_cached_and_dynamics_edit_reruns_only_downstream(chain):
     st = stage_statuses(run_pipeline(tmp, "--design", str(design)))
     assert st["tca"] == st["stiffness"] == st["excitation"] == "cached", st
     assert st["dynamics"] == st["sensitivity"] == st["report"] == "computed", st
+
+
+@pytest.mark.slow
+def test_vtu_round_trip_carries_curved_tetra10_and_all_fields(chain):
+    import meshio
+    vtu = sorted((chain["root"] / "stiffness" / "vtu").glob("position_*.vtu"))
+    assert len(vtu) == chain["s"]["stiffness"]["positions"]
+    m = meshio.read(vtu[len(vtu) // 2])
+    assert [c.type for c in m.cells] == ["tetra10"]
+    s = chain["s"]["stiffness"]
+    assert 3 * len(m.points) == s["dofs_pinion"] + s["dofs_gear"]       # every P2 node, both teeth
+    u = m.point_data["displacement_m"]
+    assert np.all(np.isfinite(u)) and 1e-6 < np.abs(u).max() < 1e-3     # tens of um at 100 N m
+    assert m.point_data["contact_pressure_Pa"].max() > 1e8
+    # mid-side nodes are not chord mid-points on the curved flanks: the elements are curved
+    conn = m.cells[0].data
+    chord = 0.5 * (m.points[conn[:, 0]] + m.points[conn[:, 1]])
+    assert np.abs(m.points[conn[:, 4]] - chord).max() > 1e-6

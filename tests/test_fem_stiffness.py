@@ -36,8 +36,11 @@ def test_stiffness_positive_and_of_the_papers_order(pair):
 def test_torque_equilibrium(pair):
     r = pair["res"]
     assert r["torque_N_m"] == pytest.approx(pair["T"], rel=1e-9)
-    # normal force ~ T / R (the cells' lever arms differ a little from the TCA point's)
-    assert r["F_N"] == pytest.approx(pair["T"] / r["lever_arm_m"], rel=0.05)
+    # the contact forces' resultant along N ~ T / R (the cells' lever arms and normals differ
+    # a little from the TCA point's); F_N is T / R by definition
+    assert r["F_N"] == pytest.approx(pair["T"] / r["lever_arm_m"], rel=1e-12)
+    assert r["F_along_N_N"] == pytest.approx(r["F_N"], rel=0.08)
+    assert r["F_along_N_N"] <= r["F_sum_N"]
 
 
 @pytest.mark.slow
