@@ -5,7 +5,9 @@
 Meshes the paper's pair (contact element size = factor x Hertz b), solves one position
 with fem.mesh_stiffness, writes the same meshes as curved C3D10 with the hub rotation found
 here prescribed (fem.calculix), runs ``ccx`` and compares the reaction torque with the
-design torque: K_ccx / K ~ T_ccx / T. Skips with a message when ccx is not installed.
+design torque: K_ccx / K ~ T_ccx / T. When ``ccx`` is missing it installs the Debian package
+calculix-ccx (apt-get, through ``sudo -n`` when not root); if that fails it writes the deck,
+says how to install, and stops.
 """
 from __future__ import annotations
 
@@ -25,6 +27,22 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 
 
+def find_or_install_ccx():
+    """Path of ``ccx``; installs calculix-ccx with apt-get when it is missing and apt-get exists."""
+    ccx = shutil.which("ccx")
+    if ccx or shutil.which("apt-get") is None:
+        return ccx
+    sudo = [] if os.geteuid() == 0 else (["sudo", "-n"] if shutil.which("sudo") else None)
+    if sudo is None:
+        return None
+    print("ccx not found: installing the Debian package calculix-ccx", flush=True)
+    env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    for cmd in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "calculix-ccx"]):
+        if subprocess.run(sudo + cmd, env=env).returncode != 0:
+            return None
+    return shutil.which("ccx")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--design", default=str(Path(__file__).resolve().parent.parent / "designs" / "paper.toml"))
@@ -34,7 +52,7 @@ def main(argv=None):
     ap.add_argument("--penalty", type=float, default=1e8,
                     help="contact penalty [MPa/mm]; 1e6 gave -0.7 %, 1e8 +0.7 % (docs/fem.md)")
     args = ap.parse_args(argv)
-    ccx = shutil.which("ccx")
+    ccx = find_or_install_ccx()
     from design import load_design
     from fem import calculix, stage
     from geometry.placement import gear_transform, pinion_transform
@@ -58,7 +76,7 @@ def main(argv=None):
                                E, nu, args.penalty)
     print(f"deck: {deck} ({deck.stat().st_size / 1e6:.1f} MB)")
     if ccx is None:
-        print("ccx not installed (apt-get install calculix-ccx): deck written, not run")
+        print("ccx not installed and could not be installed (apt-get install calculix-ccx): deck written, not run")
         return 0
     t0 = time.perf_counter()
     try:
