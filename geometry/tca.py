@@ -75,6 +75,30 @@ def initial_guess(gp, phi1):
     return np.stack([t, z, t, z, z], -1)
 
 
+def _newton(residual, x, h, max_step, tol, maxiter):
+    """Batched Newton on ``residual(x) -> (M, n)`` for x (M, n), central-difference Jacobian.
+
+    Steps are clipped to +-max_step; a row whose residual or Jacobian is not finite becomes NaN.
+    """
+    n = x.shape[1]
+    for _ in range(maxiter):
+        F = residual(x)
+        J = np.empty((len(x), n, n))
+        for j in range(n):
+            dx = np.zeros(n)
+            dx[j] = h
+            J[:, :, j] = (residual(x + dx) - residual(x - dx)) / (2 * h)
+        bad = ~np.all(np.isfinite(J), axis=(1, 2)) | ~np.all(np.isfinite(F), axis=1)
+        J[bad] = np.eye(n)
+        F[bad] = 0.0
+        step = np.clip(np.linalg.solve(J, -F[..., None])[..., 0], -max_step, max_step)
+        x = x + step
+        x[bad] = np.nan
+        if np.all(np.abs(step[~bad]) < tol):
+            break
+    return x
+
+
 def solve_contact(gp, phi1, x0=None, tol=1e-13, maxiter=40, h=1e-7, strict=True):
     """Newton solution of the TCA equations at pinion angles phi1 (array).
 
@@ -83,22 +107,7 @@ def solve_contact(gp, phi1, x0=None, tol=1e-13, maxiter=40, h=1e-7, strict=True)
     """
     phi1 = np.atleast_1d(np.asarray(phi1, float))
     x = initial_guess(gp, phi1) if x0 is None else np.array(np.broadcast_to(x0, (phi1.size, 5)), float)
-    for _ in range(maxiter):
-        F = _residual(gp, phi1, x)
-        J = np.empty((phi1.size, 5, 5))
-        for j in range(5):
-            dx = np.zeros(5)
-            dx[j] = h
-            J[:, :, j] = (_residual(gp, phi1, x + dx) - _residual(gp, phi1, x - dx)) / (2 * h)
-        bad = ~np.all(np.isfinite(J), axis=(1, 2)) | ~np.all(np.isfinite(F), axis=1)
-        J[bad] = np.eye(5)
-        F[bad] = 0.0
-        step = np.linalg.solve(J, -F[..., None])[..., 0]
-        step = np.clip(step, -0.2, 0.2)
-        x = x + step
-        x[bad] = np.nan
-        if np.all(np.abs(step[~bad]) < tol):
-            break
+    x = _newton(lambda v: _residual(gp, phi1, v), x, h, 0.2, tol, maxiter)
     F = _residual(gp, phi1, x)
     res = np.linalg.norm(F, axis=1)
     if not strict:
@@ -447,22 +456,7 @@ def flank_gap(gp, phi1, s1, u_off, x=None, tol=1e-14, maxiter=50, h=1e-7):
     phi2 = phi1 * gp.ratio + x[4]
     # start: the gear point with the same surface parameters shifted along the path
     y = np.stack([th1, u1, np.zeros_like(th1)], -1)
-    for _ in range(maxiter):
-        F = _gap_residual(gp, X1, N1, phi2, y)
-        J = np.empty((len(y), 3, 3))
-        for j in range(3):
-            dy = np.zeros(3)
-            dy[j] = h
-            J[:, :, j] = (_gap_residual(gp, X1, N1, phi2, y + dy) - _gap_residual(gp, X1, N1, phi2, y - dy)) / (2 * h)
-        bad = ~np.all(np.isfinite(J), axis=(1, 2)) | ~np.all(np.isfinite(F), axis=1)
-        J[bad] = np.eye(3)
-        F[bad] = 0.0
-        step = np.linalg.solve(J, -F[..., None])[..., 0]
-        step = np.clip(step, -0.1, 0.1)
-        y = y + step
-        y[bad] = np.nan
-        if np.all(np.abs(step[~bad]) < tol):
-            break
+    y = _newton(lambda v: _gap_residual(gp, X1, N1, phi2, v), y, h, 0.1, tol, maxiter)
     res = np.linalg.norm(_gap_residual(gp, X1, N1, phi2, y), axis=1)
     g = np.where(res < 1e-9, y[:, 2], np.nan)
     return g.reshape(shape)
