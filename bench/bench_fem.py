@@ -41,10 +41,7 @@ def run_level(design, factor, n_positions):
     gp = stage._pair(design)
     phi_all = stage._fe_positions(design, gp)
     _, paths, spec, a, b, F = stage._path_and_spec(design, gp, phi_all)
-    h = factor * float(np.min(b))
-    # every size scales with the level: the far-field size alone moves K ~1 % from 4 to 2 mm
-    scale = factor / design.mesh.contact_size_factor
-    spec = replace(spec, h_contact=h, h_max=scale * spec.h_max)
+    spec = replace(spec, h_contact=factor * float(np.min(b)), h_max=stage.level_size_max(design, factor))
     E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
     cand = stage.candidate_radius(a, spec)
     bodies = [MS.prepare_body(gp, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]

@@ -58,9 +58,7 @@ def main(argv=None):
     from geometry.placement import gear_transform, pinion_transform
     from skfem import MeshTet2
     design = load_design(args.design)
-    # the far-field size scales with the contact size, as in the convergence levels
-    h_max = design.mesh.size_max_m * args.factor / design.mesh.contact_size_factor
-    case = stage.one_position(design, args.factor, h_max=h_max)
+    case = stage.one_position(design, args.factor, h_max=stage.level_size_max(design, args.factor))
     gp, bodies, r, cs, i, phi = case["gp"], case["bodies"], case["res"], case["cs"], case["i"], case["phi"]
     E, nu, T, a = case["E"], case["nu"], case["T"], case["a"]
     print(f"position {i}: phi = {np.degrees(phi):.2f} deg, this code: K = {r['K_N_per_m']:.4e} N/m, "

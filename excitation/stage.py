@@ -32,7 +32,7 @@ def _from_fe(design, inputs):
         ends = np.ones_like(bad)
         ends[carrying[0]:carrying[-1] + 1] = False
         bad &= ~(ends & (K_s == 0.0))
-    if bad.any() or not carrying.size:
+    if bad.any():
         raise StageError("excitation", "the FE stage found no load-carrying contact at pinion angles "
                          + ", ".join(f"{math.degrees(p):.2f}" for p in phi_s[bad]) + " deg (inside the "
                          "engagement window); the single-pair curve would have holes. See "

@@ -226,9 +226,8 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
     R1, t1 = pinion_transform(gp, phi1)
     R2, t2 = gear_transform(gp, phi1, float(cs.transmission_error[0]))
     x1, s1, n1, x2, nu, g_nu = point_pairs(gp, phi1, Q, N, cs.params[0, :4], cs.transmission_error[0])
-    s2 = s1 + g_nu
     nsub2 = n_sub ** 2
-    ok = _inside_member(gp, "pinion", x1) & _inside_member(gp, "gear", x2) & np.isfinite(s1 + s2)
+    ok = _inside_member(gp, "pinion", x1) & _inside_member(gp, "gear", x2) & np.isfinite(s1 + g_nu)
     S1, S2 = _surface(surf1), _surface(surf2)
     # the analytic point must lie on the meshed flank (not beyond the candidate band, nor on a
     # flank extension where the envelope is not the built face)
@@ -247,7 +246,7 @@ def contact_data(gp, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, gri
         cell_ok = okc.all(axis=1)
         sel = np.repeat(cell_ok, nsub2)
     counts = okc[cell_ok].sum(axis=1) if partial_cells else np.full(int(cell_ok.sum()), nsub2)
-    x1, x2, s1, s2, n1, Qs, nu, g_nu = x1[sel], x2[sel], s1[sel], s2[sel], n1[sel], Q[sel], nu[sel], g_nu[sel]
+    x1, x2, n1, nu, g_nu = x1[sel], x2[sel], n1[sel], nu[sel], g_nu[sel]
     uv = grid.uv[:, cell_ok]
     M = uv.shape[1]
     hz_d = dict(a_m=a_h, b_m=b_h, p0_Pa=float(np.ravel(hz["p0"])[0]),

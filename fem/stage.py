@@ -101,6 +101,15 @@ def one_position(design, contact_size_factor, h_max=5e-3, i=None, spacing=None) 
                 E=E, nu=nu, T=T, spacing=spacing, F_nominal=F, a=a)
 
 
+def level_size_max(design, contact_size_factor) -> float:
+    """Far-field element size [m] of a mesh level: [mesh] size_max scaled like the contact size.
+
+    The convergence study and the CalculiX check refine both sizes together (the far field
+    alone moves K ~1 % from 4 to 2 mm, docs/fem.md).
+    """
+    return design.mesh.size_max_m * contact_size_factor / design.mesh.contact_size_factor
+
+
 def memory_estimate(dofs: int) -> float:
     """PARDISO factor memory [bytes] for a P2 tooth mesh of ``dofs`` unknowns (measured rate)."""
     return PARDISO_BYTES_PER_DOF * dofs
