@@ -3,6 +3,7 @@
     python bench/bench_fem.py                    # convergence: levels 0.8 0.566 0.4 x 3 positions
     python bench/bench_fem.py --levels 1.0 0.7 0.5 --positions 3
     python bench/bench_fem.py --hertz            # Hertz validation table only
+    python bench/bench_fem.py --design designs/spur-iso.toml --levels 9 6 4 --near-field fe
 
 A level scales both element sizes of the design's [mesh] (contact path, far field) by
 factor / contact_size_factor. Per level: mesh, assemble+factorise, influence time and DOFs
@@ -33,7 +34,7 @@ def peak_rss_gb():
     return max(self_kb, child_kb) / 1e6
 
 
-def run_level(design, factor, n_positions):
+def run_level(design, factor, n_positions, near_field=None):
     from dataclasses import replace
     from fem import mesh_stiffness as MS
     from fem import setup
@@ -43,7 +44,9 @@ def run_level(design, factor, n_positions):
     spec = replace(spec, h_contact=factor * float(np.min(ext["b"])), h_max=setup.level_size_max(design, factor))
     E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
     cand = setup.candidate_radius(ext, spec)
-    bodies = [MS.prepare_body(pair, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
+    near_field = design.fe.near_field if near_field is None else near_field
+    bodies = [MS.prepare_body(pair, w, paths[w], spec, E, nu, cand, near_field=near_field)
+              for w in ("pinion", "gear")]
     cs = pair.contact_states(phi_all)
     reach = setup.reach(pair, cs, F, E, nu)
     # positions spread over the engagement, the two ends left out (there the contact point
@@ -53,7 +56,8 @@ def run_level(design, factor, n_positions):
                             & pair.inside("gear", cs.point_gear, 1e-3))
     for i in inside[np.linspace(0, len(inside) - 1, n_positions + 2)[1:-1].round().astype(int)]:
         s1, s2 = setup.position_surfaces(bodies, cs, i, cand, reach[i])
-        r = MS.solve_position(pair, float(phi_all[i]), s1, s2, T, E, nu, setup.GRID_SPACING_FACTOR * spec.h_contact)
+        r = MS.solve_position(pair, float(phi_all[i]), s1, s2, T, E, nu, setup.GRID_SPACING_FACTOR * spec.h_contact,
+                              near_field=near_field)
         rows.append({k: r[k] for k in ("phi_rad", "K_N_per_m", "delta_m", "F_N", "max_pressure_Pa",
                                         "contact_area_m2", "iterations", "n_active", "solve_s")})
     return dict(factor=factor, h_contact_m=spec.h_contact,
@@ -90,6 +94,7 @@ def main(argv=None):
                     help="contact_size_factor of each level (element size / Hertz b)")
     ap.add_argument("--positions", type=int, default=3)
     ap.add_argument("--hertz", action="store_true")
+    ap.add_argument("--near-field", default=None, help="fe | half-space (default: the design's [fe] near_field)")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "bench_fem.json"))
     args = ap.parse_args(argv)
     if args.hertz:
@@ -107,7 +112,7 @@ def main(argv=None):
     levels = []
     for f in args.levels:
         t0 = time.perf_counter()
-        lv = run_level(design, f, args.positions)
+        lv = run_level(design, f, args.positions, args.near_field)
         lv["total_s"] = time.perf_counter() - t0
         levels.append(lv)
         b = lv["bodies"]

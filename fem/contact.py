@@ -37,6 +37,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
+from . import near_field
 from .elasticity import ClampedBody
 from .mesh import facet_node_table
 
@@ -59,6 +60,9 @@ class ContactSurface:
         Unit outward normals at the nodes (body frame).
     G : (n, n) float
         Normal compliance [m/N].
+    G_far : (n, n) float or None
+        The finite body's departure from a half-space, read by the FE at depth
+        (fem.near_field); None when the FE carries the whole compliance.
     """
 
     body: ClampedBody
@@ -67,6 +71,7 @@ class ContactSurface:
     X: np.ndarray
     normals: np.ndarray
     G: np.ndarray
+    G_far: np.ndarray | None = None
 
     def __post_init__(self):
         Xf = self.X[:, self.table]  # (3, nf, 6)
@@ -92,7 +97,7 @@ def mesh_normals(mesh, facets: np.ndarray, table: np.ndarray,
 
 
 def prepare_surface(body: ClampedBody, facets: np.ndarray,
-                    normal_fn=None, chunk: int = 256) -> ContactSurface:
+                    normal_fn=None, chunk: int = 256, depth: float | None = None) -> ContactSurface:
     """Compute the normal compliance of ``body`` on the surface ``facets``.
 
     Parameters
@@ -105,6 +110,9 @@ def prepare_surface(body: ClampedBody, facets: np.ndarray,
         (3, n) [m]; the mesh normals are used if omitted.
     chunk : int
         Right-hand sides per block solve.
+    depth : float, optional
+        Also read each solve at this depth [m] below the nodes (fem.near_field): the
+        surface's ``G_far``.
     """
     mesh = body.mesh
     full = facet_node_table(mesh, np.asarray(facets))
@@ -116,6 +124,8 @@ def prepare_surface(body: ClampedBody, facets: np.ndarray,
     dofs = body.node_dofs[nodes]  # (n, 3)
     n = nodes.size
     G = np.zeros((n, n))
+    reader = None if depth is None else near_field.DepthReader(body, X, normals, depth)
+    G_far = None if reader is None else np.zeros((n, n))
     for s in range(0, n, chunk):
         cols = np.arange(s, min(n, s + chunk))
         F = np.zeros((body.n_dofs, cols.size))
@@ -124,9 +134,13 @@ def prepare_surface(body: ClampedBody, facets: np.ndarray,
         U = body.solve_loads(F)
         G[:, cols] = np.einsum("ki,ikj->ij", normals,
                                U[dofs.T, :].transpose(1, 0, 2))
+        if reader is not None:
+            G_far[:, cols] = reader.fe(U) - reader.half_space(cols)
     G = 0.5 * (G + G.T)
+    if G_far is not None:
+        G_far = 0.5 * (G_far + G_far.T)
     return ContactSurface(body=body, table=table, nodes=nodes, X=X,
-                          normals=normals, G=G)
+                          normals=normals, G=G, G_far=G_far)
 
 
 def _p2_tri(xi, eta):
@@ -181,10 +195,13 @@ def locate_on_surface(surface: ContactSurface, points: np.ndarray,
 
 
 def interpolation_matrix(surface: ContactSurface, points: np.ndarray,
-                         pair_normals: np.ndarray) -> sp.csr_matrix:
+                         pair_normals: np.ndarray, located=None) -> sp.csr_matrix:
     """(M, n) weights W[j, a] = N_a(x_j) (n_pair_j . n_a) spreading a unit
-    normal point force at x_j onto the surface nodes."""
-    f, xi, eta, _ = locate_on_surface(surface, points)
+    normal point force at x_j onto the surface nodes.
+
+    ``located``: the points' (facet, xi, eta[, dist]) from :func:`locate_on_surface`, if
+    already known."""
+    f, xi, eta = (located if located is not None else locate_on_surface(surface, points))[:3]
     N, _, _ = _p2_tri(xi, eta)  # (6, M)
     cols = surface.table[f]  # (M, 6)
     dots = np.einsum("im,imk->mk", pair_normals, surface.normals[:, cols])

@@ -14,6 +14,7 @@ import numpy as np
 from .contact import (cell_average_matrix, contact_compliance, interpolation_matrix,
                       prepare_surface, solve_contact)
 from .elasticity import ClampedBody
+from .near_field import love_rectangles
 from geometry.hertz import effective_modulus, hertz_circular
 from .hertz_case import mesh_hertz_bodies
 
@@ -54,8 +55,12 @@ def sphere_grid(R1: float, spacing: float, radius: float, n_sub: int = 2):
 
 
 def hertz_problem(ball, socket, R1, R2, E, nu, grid_spacing, grid_radius,
-                  n_sub=2):
-    """Factorise both bodies, compute the compliances and the contact data."""
+                  n_sub=2, depth=None):
+    """Factorise both bodies, compute the compliances and the contact data.
+
+    ``depth`` [m]: take the near field from the half-space and read the FE this deep below
+    the contact faces (fem.near_field); None: the FE carries the whole compliance.
+    """
     t0 = time.perf_counter()
     c1, c2 = np.array([0, 0, R1]), np.array([0, 0, R2])
     b1 = ClampedBody(ball.mesh, ball.nodes["fixed"], E, nu)
@@ -69,9 +74,9 @@ def hertz_problem(ball, socket, R1, R2, E, nu, grid_spacing, grid_radius,
 
     r_patch = grid_radius + 2 * grid_spacing
     s1 = prepare_surface(b1, near(ball, r_patch),
-                         normal_fn=lambda X: (X - c1[:, None]) / R1)
+                         normal_fn=lambda X: (X - c1[:, None]) / R1, depth=depth)
     s2 = prepare_surface(b2, near(socket, r_patch),
-                         normal_fn=lambda X: (c2[:, None] - X) / R2)
+                         normal_fn=lambda X: (c2[:, None] - X) / R2, depth=depth)
     t_infl = time.perf_counter() - t0 - t_fact
     uv, area, x, area_sub = sphere_grid(R1, grid_spacing, grid_radius, n_sub)
     Avg = cell_average_matrix(uv.shape[1], n_sub ** 2, area_sub)
@@ -82,7 +87,11 @@ def hertz_problem(ball, socket, R1, R2, E, nu, grid_spacing, grid_radius,
     g0 = Avg @ (R2 - dist)
     W1 = Avg @ interpolation_matrix(s1, x, n_pair)
     W2 = Avg @ interpolation_matrix(s2, y, -n_pair)
-    C = contact_compliance(W1, s1.G, W2, s2.G)
+    if depth is None:
+        C = contact_compliance(W1, s1.G, W2, s2.G)
+    else:
+        C = contact_compliance(W1, s1.G_far, W2, s2.G_far) + \
+            2.0 * love_rectangles(uv, (grid_spacing, grid_spacing), E, nu)
     m = Avg @ (-n_pair[2])     # body 1 moves by theta along -z
     t_cc = time.perf_counter() - t0 - t_fact - t_infl
     return dict(bodies=(b1, b2), surfaces=(s1, s2), W=(W1, W2), C=C, g0=g0,
@@ -96,7 +105,7 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
                    R1: float = 6.0e-3, R2: float = 6.6e-3, E: float = HERTZ_E_PA,
                    nu: float = HERTZ_NU, grid_factor: float = 0.5,
                    h_max: float = 2.0e-3, free: bool = True,
-                   n_sub: int = 2) -> dict:
+                   n_sub: int = 2, depth_factor: float | None = None) -> dict:
     """Run the Hertz validation; returns measured and reference values (SI).
 
     Parameters
@@ -105,6 +114,8 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
     loads : normal loads [N]; the last-but-one... every load is solved and
         the force-approach law w = c1 F^(2/3) - c2 F is fitted over them.
     grid_factor : contact grid spacing / h_contact.
+    depth_factor : the half-space near field, the FE read depth_factor x h_contact below the
+        faces (fem.near_field); None: the FE alone.
     """
     t0 = time.perf_counter()
     ball, socket = mesh_hertz_bodies(R1, R2, h_contact, h_max=h_max,
@@ -115,7 +126,7 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
     a_max = hertz_circular(max(loads), R_eff, E_star)["a_m"]
     spacing = grid_factor * h_contact
     prob = hertz_problem(ball, socket, R1, R2, E, nu, spacing, 1.35 * a_max,
-                         n_sub)
+                         n_sub, None if depth_factor is None else depth_factor * h_contact)
     rows = []
     for F in loads:
         t1 = time.perf_counter()

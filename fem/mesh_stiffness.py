@@ -37,9 +37,10 @@ from scipy.spatial import cKDTree
 
 from geometry.tooth_pair import normal_force
 
-from .contact import (ContactSurface, cell_average_matrix, contact_compliance, interpolation_matrix,
+from .contact import (ContactSurface, cell_average_matrix, interpolation_matrix,
                       locate_on_surface, prepare_surface, solve_contact)
 from .elasticity import ClampedBody
+from .near_field import get as near_field_model
 from .tooth_mesh import MeshSpec, densify, mesh_tooth, project_to_flank
 
 EZ = np.array([0.0, 0.0, 1.0])
@@ -58,8 +59,11 @@ def candidate_facets(vm, path_points, radius):
 
 
 def prepare_body(pair, which: str, path_points, spec: MeshSpec, E: float, nu: float,
-                 candidate_radius: float, solver: str = "pardiso") -> dict:
+                 candidate_radius: float, solver: str = "pardiso", near_field: str = "fe") -> dict:
     """Mesh, clamp, factorise one member and compute its flank compliance (picklable dict).
+
+    ``near_field`` names the compliance model (fem.near_field): "half-space" also reads every
+    influence solve at depth below the flank (the surface's ``G_far``).
 
     Returns
     -------
@@ -79,7 +83,8 @@ def prepare_body(pair, which: str, path_points, spec: MeshSpec, E: float, nu: fl
         _, n, _, _, d = project_to_flank(pair, which, X)
         return n
 
-    surf = prepare_surface(body, facets, normal_fn=normal_fn)
+    surf = prepare_surface(body, facets, normal_fn=normal_fn,
+                           depth=near_field_model(near_field).depth(spec.h_contact))
     t_infl = time.perf_counter() - t0 - t_mesh - t_fact
     body.free_memory()
     d = np.diag(surf.G)
@@ -94,7 +99,8 @@ def prepare_body(pair, which: str, path_points, spec: MeshSpec, E: float, nu: fl
     quality["compliance_diag_max_m_per_N"] = float(d.max())
     return dict(which=which, doflocs=vm.mesh.doflocs, t=vm.mesh.t, groups=vm.nodes, facets=vm.facets,
                 fixed_nodes=fixed, n_dofs=vm.n_dofs, quality=quality,
-                surface=dict(table=surf.table, nodes=surf.nodes, X=surf.X, normals=surf.normals, G=surf.G),
+                surface=dict(table=surf.table, nodes=surf.nodes, X=surf.X, normals=surf.normals, G=surf.G,
+                             G_far=surf.G_far),
                 timing=dict(mesh_s=t_mesh, assemble_factorise_s=t_fact, influence_s=t_infl,
                             n_influence_solves=int(surf.nodes.size)))
 
@@ -106,13 +112,15 @@ def restrict_surface(surface: dict, centre, radius) -> dict:
     keep = np.linalg.norm(cen - np.asarray(centre)[:, None], axis=0) < radius
     sub = table[keep]
     loc, inv = np.unique(sub, return_inverse=True)
+    G_far = surface.get("G_far")
     return dict(table=inv.reshape(sub.shape), nodes=surface["nodes"][loc], X=X[:, loc],
-                normals=surface["normals"][:, loc], G=surface["G"][np.ix_(loc, loc)], local=loc)
+                normals=surface["normals"][:, loc], G=surface["G"][np.ix_(loc, loc)],
+                G_far=None if G_far is None else G_far[np.ix_(loc, loc)], local=loc)
 
 
 def _surface(d: dict) -> ContactSurface:
     return ContactSurface(body=None, table=d["table"], nodes=d["nodes"], X=d["X"],
-                          normals=d["normals"], G=d["G"])
+                          normals=d["normals"], G=d["G"], G_far=d.get("G_far"))
 
 
 # ------------------------------------------------------------------ analytic gaps
@@ -174,25 +182,46 @@ class Grid:
     n_sub: int
 
 
-def tangent_grid(half_a, half_b, spacing, n_sub=3) -> Grid:
-    """Square cells covering the ellipse (u/half_a)^2 + (v/half_b)^2 <= 1 (plus one cell)."""
-    na, nb = int(np.ceil(half_a / spacing)), int(np.ceil(half_b / spacing))
-    U, V = np.meshgrid(spacing * np.arange(-na, na + 1), spacing * np.arange(-nb, nb + 1), indexing="ij")
+#: grid outline per contact kind (ToothPair.contact_kind): an ellipse around a Hertz ellipse,
+#: a rectangle along a contact line (an ellipse would pinch the strip at the line's ends, where
+#: the edge pressure widens the contact)
+GRID_SHAPES = {"point": "ellipse", "line": "rectangle"}
+
+
+def grid_reach(u, v, half_a, half_b, shape="ellipse"):
+    """Where (u, v) [m] lies in the grid outline: < 1 inside, 1 on it."""
+    if shape == "rectangle":
+        return np.maximum(np.abs(u) / half_a, np.abs(v) / half_b)
+    return (u / half_a) ** 2 + (v / half_b) ** 2
+
+
+def tangent_grid(half_a, half_b, spacing, n_sub=3, spacing_b=None, shape="ellipse") -> Grid:
+    """Cells covering the ellipse (u/half_a)^2 + (v/half_b)^2 <= 1, or the rectangle
+    |u| <= half_a, |v| <= half_b (``shape``), plus one cell.
+
+    Cells are ``spacing`` along u and ``spacing_b`` (default: ``spacing``) along v.
+    """
+    du, dv = spacing, spacing if spacing_b is None else spacing_b
+    na, nb = int(np.ceil(half_a / du)), int(np.ceil(half_b / dv))
+    U, V = np.meshgrid(du * np.arange(-na, na + 1), dv * np.arange(-nb, nb + 1), indexing="ij")
     U, V = U.ravel(), V.ravel()
-    keep = (np.maximum(np.abs(U) - 0.5 * spacing, 0) / half_a) ** 2 + \
-           (np.maximum(np.abs(V) - 0.5 * spacing, 0) / half_b) ** 2 <= 1.0
+    keep = grid_reach(np.maximum(np.abs(U) - 0.5 * du, 0), np.maximum(np.abs(V) - 0.5 * dv, 0),
+                      half_a, half_b, shape) <= 1.0
     U, V = U[keep], V[keep]
-    o = spacing * ((np.arange(n_sub) + 0.5) / n_sub - 0.5)
-    ou, ov = np.meshgrid(o, o, indexing="ij")
+    o = (np.arange(n_sub) + 0.5) / n_sub - 0.5
+    ou, ov = np.meshgrid(du * o, dv * o, indexing="ij")
     su = (U[:, None] + ou.ravel()[None]).ravel()
     sv = (V[:, None] + ov.ravel()[None]).ravel()
-    return Grid(uv=np.stack([U, V]), cell=(spacing, spacing), sub=np.stack([su, sv]), n_sub=n_sub)
+    return Grid(uv=np.stack([U, V]), cell=(du, dv), sub=np.stack([su, sv]), n_sub=n_sub)
 
 
 # ------------------------------------------------------------------ one position
 def contact_data(pair, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, grid_scale=1.5,
-                 n_sub=3, force_hint=None, locate_tol=None, partial_cells=True, state=None):
+                 n_sub=3, force_hint=None, locate_tol=None, partial_cells=True, state=None,
+                 near_field="fe"):
     """Contact problem (C, g0, m, areas, grid, loads maps) of one position.
+
+    ``near_field`` names the compliance model (fem.near_field), which also sets the cells.
 
     ``state``: the unloaded contact state at ``phi1`` (one row of a ContactState, from the
     contact analysis); computed from the pair if None.
@@ -212,7 +241,11 @@ def contact_data(pair, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, g
     e1 = e1 - (e1 @ N) * N
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(N, e1)
-    grid = tangent_grid(grid_scale * a_h, grid_scale * b_h, spacing, n_sub)
+    model = near_field_model(near_field)
+    poisson = nu                                 # (nu is the pair directions below)
+    du, dv = model.cell(spacing, b_h)
+    shape = GRID_SHAPES[pair.contact_kind]
+    grid = tangent_grid(grid_scale * a_h, grid_scale * b_h, du, n_sub, dv, shape)
     Q = K + grid.sub[0][:, None] * e1 + grid.sub[1][:, None] * e2
     (R1, t1), (R2, t2) = pair.transforms(phi1, float(cs.transmission_error[0]))
     x1, s1, n1, x2, nu, g_nu = point_pairs(pair, phi1, Q, N, cs.params[0, :4], cs.transmission_error[0])
@@ -221,10 +254,8 @@ def contact_data(pair, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, g
     S1, S2 = _surface(surf1), _surface(surf2)
     # the analytic point must lie on the meshed flank (not beyond the candidate band, nor on a
     # flank extension where the envelope is not the built face)
-    far = np.zeros(len(ok), bool)
-    if ok.any():
-        far[ok] = (locate_on_surface(S1, x1[ok].T)[3] > locate_tol) | (locate_on_surface(S2, x2[ok].T)[3] > locate_tol)
-    ok &= ~far
+    loc1, loc2 = _locate_where(S1, x1, ok), _locate_where(S2, x2, ok)    # (facet, xi, eta, dist) per point
+    ok &= (loc1[3] <= locate_tol) & (loc2[3] <= locate_tol)
     okc = ok.reshape(-1, nsub2)
     if partial_cells:
         # a cell cut by a face or tip edge keeps its sub-points on both members (its area and
@@ -237,6 +268,7 @@ def contact_data(pair, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, g
         sel = np.repeat(cell_ok, nsub2)
     counts = okc[cell_ok].sum(axis=1) if partial_cells else np.full(int(cell_ok.sum()), nsub2)
     x1, x2, n1, nu, g_nu = x1[sel], x2[sel], n1[sel], nu[sel], g_nu[sel]
+    loc1, loc2 = tuple(v[sel] for v in loc1), tuple(v[sel] for v in loc2)
     uv = grid.uv[:, cell_ok]
     M = uv.shape[1]
     hz_d = dict(a_m=a_h, b_m=b_h, p0_Pa=float(np.ravel(hz["p0"])[0]),
@@ -247,30 +279,37 @@ def contact_data(pair, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, g
     g0 = Avg @ g_nu
     # cell area on the pinion flank: covered fraction x projected area / cos(N, n1)
     cosang = np.abs(n1 @ (R1.T @ N))
-    area = (counts / nsub2) * (Avg @ (spacing ** 2 / cosang))
+    area = (counts / nsub2) * (Avg @ (du * dv / cosang))
     X1f = x1 @ R1.T + t1
     m = Avg @ (np.cross(X1f, nu) @ EZ)          # lever arm of each point for the pinion rotation
     along_N = Avg @ (nu @ N)                     # a cell's force component along the common normal
     np1 = (nu @ R1).T                            # contact force along nu, body frames
     np2 = -(nu @ R2).T
-    W1s = interpolation_matrix(S1, x1.T, np1)
-    W2s = interpolation_matrix(S2, x2.T, np2)
+    W1s = interpolation_matrix(S1, x1.T, np1, loc1)
+    W2s = interpolation_matrix(S2, x2.T, np2, loc2)
     W1, W2 = Avg @ W1s, Avg @ W2s
-    C = contact_compliance(W1, S1.G, W2, S2.G)
+    C = model.compliance(W1, S1, W2, S2, uv, grid.cell, E, poisson)
     border = _border_cells(grid, cell_ok)
-    _, _, _, d1 = locate_on_surface(S1, x1.T)
-    _, _, _, d2 = locate_on_surface(S2, x2.T)
-    return dict(half_extent=(grid_scale * a_h, grid_scale * b_h),
+    d1, d2 = loc1[3], loc2[3]
+    return dict(half_extent=(grid_scale * a_h, grid_scale * b_h), grid_shape=shape,
                 locate_max_m=float(max(d1.max(initial=0.0), d2.max(initial=0.0))), locate_d=(d1, d2), x_body=(x1, x2), C=C, g0=g0, m=m, area=area, uv=uv, cell=grid.cell, W=(W1, W2), border=border,
                 K=K, N=N, e=(e1, e2), R_lever=R_lever, hertz=hz_d, along_N=along_N,
                 n_cells=M, n_cells_dropped=int((~cell_ok).sum()), kappa=cs.kappa[0], lever_arm_cells=m)
 
 
+def _locate_where(S, x, mask):
+    """:func:`locate_on_surface` of the points ``x[mask]`` (M, 3); other points get facet 0 and
+    an infinite distance."""
+    facet, xi, eta, dist = np.zeros(len(x), int), np.zeros(len(x)), np.zeros(len(x)), np.full(len(x), np.inf)
+    if mask.any():
+        facet[mask], xi[mask], eta[mask], dist[mask] = locate_on_surface(S, x[mask].T)
+    return facet, xi, eta, dist
+
+
 def _border_cells(grid, cell_ok):
     """Cells of the kept grid with a missing 4-neighbour (the grid edge, or a face edge)."""
     uv = grid.uv
-    ds = grid.cell[0]
-    ij = np.round(uv / ds).astype(int)
+    ij = np.round(uv / np.asarray(grid.cell, float)[:, None]).astype(int)
     keyset = set(map(tuple, ij[:, cell_ok].T))
     out = []
     for (i, j) in ij[:, cell_ok].T:
@@ -279,7 +318,7 @@ def _border_cells(grid, cell_ok):
 
 
 def solve_position(pair, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_grow=3,
-                   scale0=1.5, max_iter=60, state=None) -> dict:
+                   scale0=1.5, max_iter=60, state=None, near_field="fe") -> dict:
     """Solve one position; grows the grid while the contact touches its border (not a face edge).
 
     Returns a dict of floats and small arrays (picklable); see module docstring.
@@ -287,7 +326,8 @@ def solve_position(pair, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, ma
     t0 = time.perf_counter()
     scale = scale0
     for attempt in range(max_grow + 1):
-        cd = contact_data(pair, phi1, surf1, surf2, torque, E, nu, spacing, scale, n_sub, state=state)
+        cd = contact_data(pair, phi1, surf1, surf2, torque, E, nu, spacing, scale, n_sub, state=state,
+                          near_field=near_field)
         if cd["n_cells"] == 0:
             return _no_contact(phi1, cd, t0)
         sol = solve_contact(cd["C"], cd["g0"], cd["m"], torque, cd["area"], cd["uv"], cd["cell"], max_iter)
@@ -296,7 +336,8 @@ def solve_position(pair, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, ma
         # the outer ellipse of the grid itself
         uv = cd["uv"][:, sol.active]
         ha, hb = cd["half_extent"]
-        reach = np.max(((np.abs(uv[0]) + spacing) / ha) ** 2 + ((np.abs(uv[1]) + spacing) / hb) ** 2)
+        du, dv = cd["cell"]
+        reach = np.max(grid_reach(np.abs(uv[0]) + du, np.abs(uv[1]) + dv, ha, hb, cd["grid_shape"]))
         if reach < 1.0 or attempt == max_grow:
             break
         scale *= 1.4

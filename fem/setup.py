@@ -71,12 +71,13 @@ def reach(pair, cs, F, E, nu):
     return out
 
 
-def one_position(design, contact_size_factor, h_max=5e-3, i=None, spacing=None) -> dict:
+def one_position(design, contact_size_factor, h_max=5e-3, i=None, spacing=None, near_field=None) -> dict:
     """Mesh both teeth at h = contact_size_factor x (smallest Hertz b) and solve one position.
 
     ``i`` defaults to the position a third into those whose contact point lies inside both
     teeth; ``spacing`` (contact grid cell, m) to GRID_SPACING_FACTOR x h. For the tests and the
-    CalculiX check, which compare single positions across meshes and solvers.
+    CalculiX check, which compare single positions across meshes and solvers. ``near_field``
+    defaults to ``[fe] near_field``.
     """
     from dataclasses import replace
     pair = pair_of(design)
@@ -85,7 +86,9 @@ def one_position(design, contact_size_factor, h_max=5e-3, i=None, spacing=None) 
     spec = replace(spec, h_contact=contact_size_factor * float(np.min(ext["b"])), h_max=h_max)
     E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
     cand = candidate_radius(ext, spec)
-    bodies = [MS.prepare_body(pair, w, paths[w], spec, E, nu, cand) for w in ("pinion", "gear")]
+    near_field = design.fe.near_field if near_field is None else near_field
+    bodies = [MS.prepare_body(pair, w, paths[w], spec, E, nu, cand, near_field=near_field)
+              for w in ("pinion", "gear")]
     cs = pair.contact_states(phi_all)
     if i is None:
         inside = np.flatnonzero(pair.inside("pinion", cs.point_pinion, 1e-3)
@@ -93,7 +96,7 @@ def one_position(design, contact_size_factor, h_max=5e-3, i=None, spacing=None) 
         i = int(inside[len(inside) // 3])
     spacing = GRID_SPACING_FACTOR * spec.h_contact if spacing is None else spacing
     s = position_surfaces(bodies, cs, i, cand, reach(pair, cs, F, E, nu)[i])
-    res = MS.solve_position(pair, float(phi_all[i]), *s, T, E, nu, spacing)
+    res = MS.solve_position(pair, float(phi_all[i]), *s, T, E, nu, spacing, near_field=near_field)
     return dict(design=design, pair=pair, bodies=bodies, res=res, s=s, i=i, phi=float(phi_all[i]), cs=cs,
                 E=E, nu=nu, T=T, spacing=spacing, F_nominal=F, a=ext["a"])
 

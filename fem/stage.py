@@ -33,14 +33,15 @@ def preflight(design):
 def body_item(args: dict) -> dict:
     """Item 'body-<member>': mesh + factorisation + flank influence solves."""
     return MS.prepare_body(args["pair"], args["which"], args["path"], args["spec"], args["E"], args["nu"],
-                           args["candidate_radius"], solver=args.get("solver", "pardiso"))
+                           args["candidate_radius"], solver=args.get("solver", "pardiso"),
+                           near_field=args.get("near_field", "fe"))
 
 
 def position_item(args: dict) -> dict:
     """Item 'pos-NNN': one contact solve."""
     return MS.solve_position(args["pair"], args["phi"], args["s1"], args["s2"], args["torque"], args["E"],
                              args["nu"], args["spacing"], n_sub=N_SUB, max_iter=args.get("max_iter", 60),
-                             state=args.get("state"))
+                             state=args.get("state"), near_field=args.get("near_field", "fe"))
 
 
 def fields_item(args: dict) -> dict:
@@ -60,7 +61,8 @@ def compute(design, inputs, ctx):
             f"{len(phi_fe)} positions, nominal force {F_nom:.0f} N")
     solver = design.fe.solver
     bodies = ctx.map_items(body_item, [dict(pair=pair, which=w, path=paths[w], spec=spec, E=E, nu=nu,
-                                            candidate_radius=cand, solver=solver) for w in ("pinion", "gear")],
+                                            candidate_radius=cand, solver=solver, near_field=design.fe.near_field)
+                                       for w in ("pinion", "gear")],
                            keys=["body-pinion", "body-gear"], desc="mesh, factorise, influence")
     # the unloaded contact at the FE positions, as the contact analysis found it
     cs = tca_r["fe_contact_states"] if tca_r and "fe_contact_states" in tca_r else pair.contact_states(phi_fe)
@@ -70,7 +72,8 @@ def compute(design, inputs, ctx):
     for i, p in enumerate(phi_fe):
         s1, s2 = position_surfaces(bodies, cs, i, cand, beyond[i])
         items.append(dict(pair=pair, phi=float(p), state=rows(cs, [i]), torque=T, E=E, nu=nu, spacing=spacing,
-                          max_iter=design.fe.max_active_set_iterations, s1=s1, s2=s2))
+                          max_iter=design.fe.max_active_set_iterations, s1=s1, s2=s2,
+                          near_field=design.fe.near_field))
     pos = ctx.map_items(position_item, items, keys=[f"pos-{i:03d}" for i in range(len(items))],
                         desc="contact positions")
     light = [{k: v for k, v in bd.items() if k != "surface"} for bd in bodies]
