@@ -34,14 +34,15 @@ def peak_rss_gb():
     return max(self_kb, child_kb) / 1e6
 
 
-def run_level(design, factor, n_positions, near_field=None):
+def run_level(design, factor, n_positions, near_field=None, size_max=None):
     from dataclasses import replace
     from fem import mesh_stiffness as MS
     from fem import setup
     pair = setup.pair_of(design)
     phi_all = setup.fe_positions(design, pair)
     _, paths, spec, ext, F = setup.path_and_spec(design, pair, phi_all)
-    spec = replace(spec, h_contact=factor * float(np.min(ext["b"])), h_max=setup.level_size_max(design, factor))
+    spec = replace(spec, h_contact=factor * float(np.min(ext["b"])),
+                   h_max=setup.level_size_max(design, factor) if size_max is None else size_max)
     E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
     cand = setup.candidate_radius(ext, spec)
     near_field = design.fe.near_field if near_field is None else near_field
@@ -94,6 +95,8 @@ def main(argv=None):
                     help="contact_size_factor of each level (element size / Hertz b)")
     ap.add_argument("--positions", type=int, default=3)
     ap.add_argument("--hertz", action="store_true")
+    ap.add_argument("--size-max-mm", type=float, default=None,
+                    help="far-field element size of every level [mm] (default: scaled with the level)")
     ap.add_argument("--near-field", default=None, help="fe | half-space (default: the design's [fe] near_field)")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "bench_fem.json"))
     args = ap.parse_args(argv)
@@ -112,7 +115,8 @@ def main(argv=None):
     levels = []
     for f in args.levels:
         t0 = time.perf_counter()
-        lv = run_level(design, f, args.positions, args.near_field)
+        lv = run_level(design, f, args.positions, args.near_field,
+                       None if args.size_max_mm is None else 1e-3 * args.size_max_mm)
         lv["total_s"] = time.perf_counter() - t0
         levels.append(lv)
         b = lv["bodies"]

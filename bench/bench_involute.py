@@ -1,6 +1,7 @@
 """Involute pairs: FE stage timing, and FE against the potential-energy method over the bore radius.
 
     python bench/bench_involute.py --timing 3        # stiffness stage of spur-iso from an empty cache, 3 runs
+    python bench/bench_involute.py --timing 1 --set fe.near_field=fe --set mesh.contact_size_factor=6
     python bench/bench_involute.py --bores 25.5 34 42  # pinion and wheel bores scaled together (h_f = r_f / r_bore)
 
 Timing: ``python pipeline.py --design designs/spur-iso.toml --stage stiffness --jobs 2`` (32 positions) in
@@ -26,13 +27,14 @@ sys.path.insert(0, str(ROOT))
 DESIGN = ROOT / "designs" / "spur-iso.toml"
 
 
-def timing(runs: int) -> None:
+def timing(runs: int, sets=()) -> None:
     times = []
+    extra = [a for kv in sets for a in ("--set", kv)]
     for k in range(runs):
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             subprocess.run([sys.executable, str(ROOT / "pipeline.py"), "--design", str(DESIGN), "--stage", "stiffness",
-                            "--jobs", "2", "--quiet", "--cache-dir", f"{tmp}/c", "--results-dir", f"{tmp}/r"], check=True,
+                            "--jobs", "2", "--quiet", "--cache-dir", f"{tmp}/c", "--results-dir", f"{tmp}/r", *extra], check=True,
                            capture_output=True)
             times.append(time.perf_counter() - t0)
         print(f"run {k + 1}: {times[-1]:.1f} s (stiffness stage, 32 positions, --jobs 2, empty cache)", flush=True)
@@ -69,9 +71,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--timing", type=int, default=0, help="number of timed runs")
     ap.add_argument("--bores", type=float, nargs="*", default=[], help="pinion bore radii [mm]")
+    ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="design override for the timed runs (as pipeline.py --set)")
     args = ap.parse_args(argv)
     if args.timing:
-        timing(args.timing)
+        timing(args.timing, args.set)
     if args.bores:
         bores(args.bores)
 

@@ -110,9 +110,9 @@ def prepare_surface(body: ClampedBody, facets: np.ndarray,
         (3, n) [m]; the mesh normals are used if omitted.
     chunk : int
         Right-hand sides per block solve.
-    depth : float, optional
-        Also read each solve at this depth [m] below the nodes (fem.near_field): the
-        surface's ``G_far``.
+    depth : float or sequence of float, optional
+        Also read each solve at this depth [m] below the nodes, or at these depths and
+        extrapolated to the surface (fem.near_field.SurfaceCorrection): the surface's ``G_far``.
     """
     mesh = body.mesh
     full = facet_node_table(mesh, np.asarray(facets))
@@ -124,7 +124,7 @@ def prepare_surface(body: ClampedBody, facets: np.ndarray,
     dofs = body.node_dofs[nodes]  # (n, 3)
     n = nodes.size
     G = np.zeros((n, n))
-    reader = None if depth is None else near_field.DepthReader(body, X, normals, depth)
+    reader = None if depth is None else near_field.SurfaceCorrection(body, X, normals, np.atleast_1d(depth))
     G_far = None if reader is None else np.zeros((n, n))
     for s in range(0, n, chunk):
         cols = np.arange(s, min(n, s + chunk))
@@ -135,7 +135,7 @@ def prepare_surface(body: ClampedBody, facets: np.ndarray,
         G[:, cols] = np.einsum("ki,ikj->ij", normals,
                                U[dofs.T, :].transpose(1, 0, 2))
         if reader is not None:
-            G_far[:, cols] = reader.fe(U) - reader.half_space(cols)
+            G_far[:, cols] = reader(U, cols)
     G = 0.5 * (G + G.T)
     if G_far is not None:
         G_far = 0.5 * (G_far + G_far.T)

@@ -58,8 +58,8 @@ def hertz_problem(ball, socket, R1, R2, E, nu, grid_spacing, grid_radius,
                   n_sub=2, depth=None):
     """Factorise both bodies, compute the compliances and the contact data.
 
-    ``depth`` [m]: take the near field from the half-space and read the FE this deep below
-    the contact faces (fem.near_field); None: the FE carries the whole compliance.
+    ``depth`` [m], or a sequence of depths: take the near field from the half-space and read the
+    FE this deep below the contact faces (fem.near_field); None: the FE carries the whole compliance.
     """
     t0 = time.perf_counter()
     c1, c2 = np.array([0, 0, R1]), np.array([0, 0, R2])
@@ -105,7 +105,7 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
                    R1: float = 6.0e-3, R2: float = 6.6e-3, E: float = HERTZ_E_PA,
                    nu: float = HERTZ_NU, grid_factor: float = 0.5,
                    h_max: float = 2.0e-3, free: bool = True,
-                   n_sub: int = 2, depth_factor: float | None = None) -> dict:
+                   n_sub: int = 2, depth_factors=None) -> dict:
     """Run the Hertz validation; returns measured and reference values (SI).
 
     Parameters
@@ -114,8 +114,8 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
     loads : normal loads [N]; the last-but-one... every load is solved and
         the force-approach law w = c1 F^(2/3) - c2 F is fitted over them.
     grid_factor : contact grid spacing / h_contact.
-    depth_factor : the half-space near field, the FE read depth_factor x h_contact below the
-        faces (fem.near_field); None: the FE alone.
+    depth_factors : the half-space near field, the FE read at these multiples of h_contact
+        below the faces (fem.near_field, e.g. ``near_field.DEPTH_FACTORS``); None: the FE alone.
     """
     t0 = time.perf_counter()
     ball, socket = mesh_hertz_bodies(R1, R2, h_contact, h_max=h_max,
@@ -126,7 +126,7 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
     a_max = hertz_circular(max(loads), R_eff, E_star)["a_m"]
     spacing = grid_factor * h_contact
     prob = hertz_problem(ball, socket, R1, R2, E, nu, spacing, 1.35 * a_max,
-                         n_sub, None if depth_factor is None else depth_factor * h_contact)
+                         n_sub, None if depth_factors is None else [f * h_contact for f in depth_factors])
     rows = []
     for F in loads:
         t1 = time.perf_counter()

@@ -24,9 +24,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-#: depth of the FE reading points, in elements on the flank (the prototype notes: d = 2 h
-#: gave -1 to -1.7 % on the Hertz ball-in-socket at h = 0.4-0.8 mm)
-DEPTH_FACTOR = 2.0
+#: depths of the FE reading points, in elements on the flank: read at h and 2 h, extrapolated
+#: to the surface (SurfaceCorrection)
+DEPTH_FACTORS = (1.0, 2.0)
 
 
 def boussinesq_normal(rho, z, E: float, nu: float):
@@ -158,6 +158,30 @@ class DepthReader:
         rho = np.linalg.norm(self.X[:, :, None] - self.X[:, None, cols], axis=0)
         return boussinesq_normal(rho, self.depth_m[:, None], self.E, self.nu)
 
+    def correction(self, U: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """u_FE(y_i; x_j) - B(y_i; x_j) for the solves U of the loaded nodes ``cols``."""
+        return self.fe(U) - self.half_space(cols)
+
+
+class SurfaceCorrection:
+    """The body's departure from the half-space at the surface, from readings at one depth, or
+    extrapolated linearly to depth 0 from two (``depths = (d, 2 d)``: the departure varies
+    over the tooth's thickness, and one reading at d carries an error of order d times its
+    gradient).
+
+    ``SurfaceCorrection(body, X, normals, depths)(U, cols)`` -> (n, len(cols)) [m/N].
+    """
+
+    def __init__(self, body, X, normals, depths):
+        self.readers = [DepthReader(body, X, normals, d) for d in depths]
+
+    def __call__(self, U, cols):
+        c = [r.correction(U, cols) for r in self.readers]
+        if len(c) == 1:
+            return c[0]
+        d1, d2 = (r.depth_m[:, None] for r in self.readers)   # per reading node (halved where thin)
+        return np.where(d2 > d1, (d2 * c[0] - d1 * c[1]) / np.where(d2 > d1, d2 - d1, 1.0), c[0])
+
 
 # ------------------------------------------------------------------ the two models ([fe] near_field)
 class FiniteElementNearField:
@@ -188,7 +212,7 @@ class HalfSpaceNearField:
     CELLS_PER_HALF_WIDTH = 4
 
     def depth(self, h_contact: float):
-        return DEPTH_FACTOR * h_contact
+        return tuple(f * h_contact for f in DEPTH_FACTORS)
 
     def cell(self, spacing: float, half_width: float):
         return (spacing, min(spacing, half_width / self.CELLS_PER_HALF_WIDTH))
