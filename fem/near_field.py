@@ -95,8 +95,12 @@ def _straight_tet_finder(mesh, k: int = 24):
 def depth_points(mesh, X: np.ndarray, normals: np.ndarray, depth: float, tries: int = 4):
     """Points y = X - d n inside the mesh, d halved (up to ``tries`` times) where y falls outside.
 
-    Returns y (3, n), the depth used per point d (n,) [m], the straight-tet cell of each point
-    and its reference coordinates (3, n) in that cell.
+    A node whose inward normal leaves the body at every depth (on an edge: at one end face of a
+    helical tooth the flank normal points out of the face) reads at its nearest node that has a
+    point: ``source[i]`` is the node whose reading stands for node i (i itself for the others).
+
+    Returns y (3, n), the depth used per point d (n,) [m], the straight-tet cell of each point,
+    its reference coordinates (3, n) in that cell, and ``source`` (n,).
     """
     find = _straight_tet_finder(mesh)
     d = np.full(X.shape[1], float(depth))
@@ -111,10 +115,16 @@ def depth_points(mesh, X: np.ndarray, normals: np.ndarray, depth: float, tries: 
         if not todo.size:
             break
         d[todo] *= 0.5
+    source = np.arange(X.shape[1])
     if todo.size:
-        raise RuntimeError(f"{todo.size} flank nodes have no interior point within {depth * 2.0 ** -tries:.2e} m "
-                           "below them: the mesh is too thin for the half-space near field")
-    return X - d * normals, d, cells, ref
+        good = np.setdiff1d(source, todo)
+        if not good.size:
+            raise RuntimeError(f"no flank node has an interior point within {depth * 2.0 ** -tries:.2e} m below "
+                               "it: the mesh is too thin for the half-space near field")
+        _, k = cKDTree(X[:, good].T).query(X[:, todo].T)
+        source[todo] = good[k]
+        d[todo], cells[todo], ref[:, todo] = d[source[todo]], cells[source[todo]], ref[:, source[todo]]
+    return X[:, source] - d * normals[:, source], d, cells, ref, source
 
 
 def probes_at(basis, cells: np.ndarray, ref: np.ndarray):
@@ -142,12 +152,14 @@ class DepthReader:
     displacement there, for the correction matrix ``u_FE(y_i; x_j) - B(y_i; x_j)``."""
 
     def __init__(self, body, X: np.ndarray, normals: np.ndarray, depth: float):
-        self.y, self.depth_m, cells, ref = depth_points(body.mesh, X, normals, depth)
+        self.y, self.depth_m, cells, ref, src = depth_points(body.mesh, X, normals, depth)
         P = probes_at(body.basis, cells, ref)
         n = X.shape[1]
         # rows c * n + i of P give component c at y_i; fold the normal n_i in: (n, n_dofs)
-        self._Pn = sum(P[c * n:(c + 1) * n].multiply(normals[c][:, None]) for c in range(3)).tocsr()
-        self.X, self.E, self.nu = X, body.E, body.nu
+        self._Pn = sum(P[c * n:(c + 1) * n].multiply(normals[c, src][:, None]) for c in range(3)).tocsr()
+        self.X, self.E, self.nu = X[:, src], body.E, body.nu
+        self.X_loads = X
+        self.n_proxied = int(np.sum(src != np.arange(n)))
 
     def fe(self, U: np.ndarray) -> np.ndarray:
         """n_i . u(y_i) for displacement fields U (n_dofs, k): (n, k) [m]."""
@@ -155,7 +167,7 @@ class DepthReader:
 
     def half_space(self, cols: np.ndarray) -> np.ndarray:
         """B(y_i; x_j) for the loaded nodes ``cols``: (n, len(cols)) [m/N]."""
-        rho = np.linalg.norm(self.X[:, :, None] - self.X[:, None, cols], axis=0)
+        rho = np.linalg.norm(self.X[:, :, None] - self.X_loads[:, None, cols], axis=0)
         return boussinesq_normal(rho, self.depth_m[:, None], self.E, self.nu)
 
     def correction(self, U: np.ndarray, cols: np.ndarray) -> np.ndarray:

@@ -51,7 +51,7 @@ def test_reading_at_depth_interpolates_p2_exactly():
     X = np.random.default_rng(1).uniform(1e-3, 9e-3, (3, 40))
     X[2] = 1e-2                                  # on the top face; normal +z, read 2 mm below
     normals = np.tile([[0.0], [0.0], [1.0]], (1, 40))
-    y, d, cells, ref = NF.depth_points(mesh, X, normals, 2e-3)
+    y, d, cells, ref, _ = NF.depth_points(mesh, X, normals, 2e-3)
     assert np.allclose(d, 2e-3) and np.allclose(y[2], 8e-3)
     v = NF.probes_at(basis, cells, ref) @ u
     n = X.shape[1]
@@ -65,8 +65,18 @@ def test_depth_halves_where_the_body_is_thin():
     mesh = MeshTet2.from_mesh(MeshTet.init_tensor(np.linspace(0, 1e-2, 4), np.linspace(0, 1e-2, 4),
                                                   np.linspace(0, 1.5e-3, 3)))
     X = np.array([[5e-3], [5e-3], [1.5e-3]])
-    _, d, _, _ = NF.depth_points(mesh, X, np.array([[0.0], [0.0], [1.0]]), 2e-3)
+    _, d, _, _, _ = NF.depth_points(mesh, X, np.array([[0.0], [0.0], [1.0]]), 2e-3)
     assert d[0] == pytest.approx(1e-3)          # 2 mm would leave the 1.5 mm plate: halved once
+
+
+def test_a_node_whose_normal_leaves_the_body_reads_at_its_neighbour():
+    from skfem import MeshTet, MeshTet2
+    mesh = MeshTet2.from_mesh(MeshTet.init_tensor(*[np.linspace(0, 1e-2, 4)] * 3))
+    X = np.array([[5e-3, 1e-2], [5e-3, 5e-3], [1e-2, 1e-2]])     # a top-face node, and one on the edge x = z = 1 cm
+    # the edge node's normal tilted so that -n leaves the cube through x = 1 cm at any depth
+    normals = np.array([[0.0, -1.0], [0.0, 0.0], [1.0, 0.0]])
+    y, d, _, _, src = NF.depth_points(mesh, X, normals, 2e-3)
+    assert list(src) == [0, 0] and np.allclose(y[:, 1], y[:, 0])
 
 
 def test_two_depths_extrapolate_a_linear_departure_to_the_surface():

@@ -18,7 +18,8 @@ import pytest
 
 from conftest import ROOT, run_pipeline
 
-COARSE = ("--set", "mesh.contact_size_factor=9", "--set", "mesh.size_max_mm=12", "--set", "fe.positions=12",
+COARSE = ("--set", "mesh.contact_size_factor=9", "--set", "mesh.size_max_mm=12", "--set", "mesh.growth=0.5",
+          "--set", "fe.positions=12",
           "--stage", "excitation", "--jobs", "2")
 
 
