@@ -91,7 +91,8 @@ def tooth_compliances(pair, i, radius, youngs_modulus, poisson, bore_radius):
     -------
     dict
         ``bending``, ``shear``, ``axial``, ``fillet`` compliances (arrays like ``radius``), and
-        ``alpha_m`` [rad], ``fillet_in_range`` (Sainsot's fit range respected).
+        ``alpha_m`` [rad], ``fillet_in_range`` (Sainsot's fit range respected), ``contact_depth``
+        [m]: the distance from the contact point to the tooth centreline along the load.
     """
     if pair.helix != 0.0:
         raise ValueError("the potential-energy model here is for spur pairs (helix = 0)")
@@ -131,7 +132,8 @@ def tooth_compliances(pair, i, radius, youngs_modulus, poisson, bore_radius):
     kf = np.cos(alpha_m) ** 2 / (e * b) * (l_ * (u_f / s_f) ** 2 + m_ * u_f / s_f + p_ * (1 + q_ * np.tan(alpha_m) ** 2))
     in_range = (SAINSOT_RANGE["h_f"][0] <= h_f <= SAINSOT_RANGE["h_f"][1]
                 and SAINSOT_RANGE["theta_f"][0] <= theta_f <= SAINSOT_RANGE["theta_f"][1])
-    return {"bending": kb, "shear": ks, "axial": ka, "fillet": kf, "alpha_m": alpha_m, "fillet_in_range": in_range}
+    return {"bending": kb, "shear": ks, "axial": ka, "fillet": kf, "alpha_m": alpha_m, "fillet_in_range": in_range,
+            "contact_depth": h_p / np.cos(alpha_m)}
 
 
 def hertz_compliance(pair, youngs_modulus, poisson):
@@ -140,13 +142,42 @@ def hertz_compliance(pair, youngs_modulus, poisson):
     return 4 * (1 - poisson ** 2) / (math.pi * youngs_modulus * b)
 
 
-def pair_stiffness(pair, s, youngs_modulus=206e9, poisson=0.3, bore_radius=(None, None)):
+def weber_banaschek_compliance(pair, s, depth1, depth2, force, youngs_modulus, poisson):
+    """Contact compliance [m/N] of two involute teeth after Weber & Banaschek (1953)::
+
+        1/k_c = 2 (1 - nu^2) / (pi E b) [ln(2 h_1 / a) + ln(2 h_2 / a) - nu / (1 - nu)]
+
+    a = sqrt(8 F R (1 - nu^2) / (pi E b)) the Hertz half-width under the normal load F, R the
+    relative radius of the involutes at ``s`` (rho_1 = s, rho_2 = T1T2 - s), h_i the distance from
+    the contact to tooth i's centreline along the load (``depth1``, ``depth2``). Load-dependent,
+    unlike Yang & Lin's constant: the approach of a line contact grows with the log of the body size
+    over the contact width (the form Sainsot, Velex & Duverger 2004 and Chaari et al. 2009 use).
+    """
+    b = min(pair.gear1.face_width, pair.gear2.face_width)
+    rho1, rho2 = np.asarray(s, float), pair.line_of_action_length - np.asarray(s, float)
+    R = rho1 * rho2 / (rho1 + rho2)
+    a = np.sqrt(8 * force * R * (1 - poisson ** 2) / (math.pi * youngs_modulus * b))
+    return 2 * (1 - poisson ** 2) / (math.pi * youngs_modulus * b) * (
+        np.log(2 * depth1 / a) + np.log(2 * depth2 / a) - poisson / (1 - poisson))
+
+
+#: PE contact term -> description (pair_stiffness ``contact``)
+CONTACT_TERMS = {"yang-lin": "Hertz after Yang & Lin 1987, 4 (1 - nu^2) / (pi E b), constant",
+                 "weber-banaschek": "Weber & Banaschek 1953, load-dependent line contact"}
+
+
+def pair_stiffness(pair, s, youngs_modulus=206e9, poisson=0.3, bore_radius=(None, None), contact="yang-lin",
+                   force=None):
     """Single tooth-pair stiffness [N/m] at positions ``s`` [m] from T1 on the line of action.
 
     Parameters
     ----------
     bore_radius : (float, float)
         r_int of pinion and wheel [m]; None: half the root radius (h_f = 2).
+    contact : str
+        The contact term, a key of :data:`CONTACT_TERMS`.
+    force : float
+        Normal load [N]; needed by ``contact = "weber-banaschek"``.
 
     Returns
     -------
@@ -156,15 +187,22 @@ def pair_stiffness(pair, s, youngs_modulus=206e9, poisson=0.3, bore_radius=(None
     """
     s = np.asarray(s, float)
     radii = (np.hypot(pair.base_radius(1), s), np.hypot(pair.base_radius(2), pair.line_of_action_length - s))
-    out = {"hertz": np.full(s.shape, hertz_compliance(pair, youngs_modulus, poisson))}
-    total, in_range = out["hertz"].copy(), True
+    if contact not in CONTACT_TERMS:
+        raise ValueError(f"unknown contact term {contact!r}; valid: {', '.join(CONTACT_TERMS)}")
+    if contact == "weber-banaschek" and not (force and force > 0):
+        raise ValueError("contact = 'weber-banaschek' needs the normal load force > 0 [N]")
+    out, total, in_range, depth = {}, np.zeros(s.shape), True, {}
     for i, r_k in zip((1, 2), radii):
         r_int = bore_radius[i - 1] if bore_radius[i - 1] is not None else 0.5 * pair.root_radius(i)
         c = tooth_compliances(pair, i, r_k, youngs_modulus, poisson, r_int)
         in_range &= c["fillet_in_range"]
+        depth[i] = c["contact_depth"]
         for key in ("bending", "shear", "axial", "fillet"):
             out[f"{key}{i}"] = c[key]
             total = total + c[key]
+    out["hertz"] = (np.full(s.shape, hertz_compliance(pair, youngs_modulus, poisson)) if contact == "yang-lin" else
+                    weber_banaschek_compliance(pair, s, depth[1], depth[2], force, youngs_modulus, poisson))
+    total = total + out["hertz"]
     out["k"] = 1.0 / total
     out["fillet_in_range"] = in_range
     return out
@@ -178,7 +216,8 @@ def mesh_stiffness(pair, n=200, **material):
     n : int
         Points per curve.
     **material
-        ``youngs_modulus``, ``poisson``, ``bore_radius`` as in :func:`pair_stiffness`.
+        ``youngs_modulus``, ``poisson``, ``bore_radius``, ``contact``, ``force`` as in
+        :func:`pair_stiffness`.
 
     Returns
     -------

@@ -50,6 +50,13 @@ def involute_references(tp, phi1, E, nu, torque) -> dict:
     K[inside] = along["k"]
     mesh = PE.mesh_stiffness(pair, n=400, youngs_modulus=E, poisson=nu, bore_radius=bores)
     shares = PE.compliance_shares(pair, p["C"], youngs_modulus=E, poisson=nu, bore_radius=bores)
+    # the same beams with the load-dependent line contact of Weber & Banaschek (one pair carries T)
+    F = torque / pair.base_radius(1)
+    K_wb = np.full(len(s), np.nan)
+    K_wb[inside] = PE.pair_stiffness(pair, np.clip(s[inside], p["A"], p["E"]), E, nu, bores,
+                                     contact="weber-banaschek", force=F)["k"]
+    mesh_wb = PE.mesh_stiffness(pair, n=400, youngs_modulus=E, poisson=nu, bore_radius=bores,
+                                contact="weber-banaschek", force=F)
     zones = [("double (meshing-in)", p["A"], p["B"]), ("single", p["B"], p["D"]), ("double (meshing-out)", p["D"], p["E"])]
     out["potential_energy"] = dict(
         K_N_per_m=K, bore_radius_m=bores,
@@ -57,6 +64,8 @@ def involute_references(tp, phi1, E, nu, torque) -> dict:
         mesh_phi_rad=_angle(pair, mesh["s_mesh"]), mesh_K_N_per_m=mesh["k_mesh"],
         pair_phi_rad=_angle(pair, mesh["s_pair"]), pair_K_N_per_m=mesh["k_pair"],
         shares_at_pitch_point=shares, fillet_in_range=bool(along["fillet_in_range"]),
+        weber_banaschek=dict(K_N_per_m=K_wb, pair_K_N_per_m=mesh_wb["k_pair"], mesh_K_N_per_m=mesh_wb["k_mesh"],
+                             normal_force_N=F),
         plane="plane stress (E), as Tian 2004")
     return out
 

@@ -146,6 +146,10 @@ def summary(r):
     if pe and r["k_superposed"] is not None:
         s["mesh_stiffness_fe_over_potential_energy"] = mesh_stiffness.zone_ratios_over_pitch(
             r["single_phi"][0], r["pitch_rad"], r["k_superposed"], pe["mesh_phi_rad"], pe["mesh_K_N_per_m"], pe["zones"])
+        if pe.get("weber_banaschek"):
+            s["mesh_stiffness_fe_over_potential_energy_weber_banaschek"] = mesh_stiffness.zone_ratios_over_pitch(
+                r["single_phi"][0], r["pitch_rad"], r["k_superposed"], pe["mesh_phi_rad"],
+                pe["weber_banaschek"]["mesh_K_N_per_m"], pe["zones"])
     if r["pairs"] is not None:
         s.update(pairs_in_contact_min=int(r["pairs"].min()), pairs_in_contact_max=int(r["pairs"].max()),
                  contact_ratio=r["contact_ratio"])

@@ -34,6 +34,15 @@ def write(r, summary: dict, outdir) -> None:
         for z in summary["single_pair_fe_over_potential_energy"]:
             lines.append(f"| {z['zone']} | {z['positions']} | {z['mean_ratio']:.3f} | {z['min_ratio']:.3f} | "
                          f"{z['max_ratio']:.3f} |")
+        wb = summary.get("single_pair_fe_over_potential_energy_weber_banaschek")
+        if wb:
+            lines += ["", "The same beams with the load-dependent line contact of Weber & Banaschek (1953) in place of "
+                      "Yang & Lin's constant Hertz term (the two classic contact terms bracket the FE's contact, which "
+                      "the solver finds on the real bodies):", "",
+                      "| zone | positions | mean | min | max |", "|---|---|---|---|---|"]
+            for z in wb:
+                lines.append(f"| {z['zone']} | {z['positions']} | {z['mean_ratio']:.3f} | {z['min_ratio']:.3f} | "
+                             f"{z['max_ratio']:.3f} |")
         lines += ["", "Share of each term in the PE pair compliance at the pitch point:", "",
                   "| term | share |", "|---|---|"]
         for k, v in pe["shares_at_pitch_point"].items():
@@ -53,7 +62,11 @@ def _figure(r, refs, path):
     ax.plot(phi, K / 1e6, "o-", label="FE single pair")
     pe = refs.get("potential_energy")
     if pe:
-        ax.plot(np.degrees(pe["pair_phi_rad"]), pe["pair_K_N_per_m"] / 1e6, "-", label="potential energy (Sainsot foundation)")
+        ax.plot(np.degrees(pe["pair_phi_rad"]), pe["pair_K_N_per_m"] / 1e6, "-",
+                label="potential energy, Yang-Lin contact (Sainsot foundation)")
+        if pe.get("weber_banaschek"):
+            ax.plot(np.degrees(pe["pair_phi_rad"]), pe["weber_banaschek"]["pair_K_N_per_m"] / 1e6, "-.",
+                    label="potential energy, Weber-Banaschek contact")
         for name, lo, hi in pe["zones"]:
             ax.axvspan(np.degrees(lo), np.degrees(hi), alpha=0.08 if "double" in name else 0.0, color="C2")
     iso = refs.get("iso6336")

@@ -62,8 +62,15 @@ def test_spur_fe_against_potential_energy(spur):
     for z in zones:
         assert z["positions"] >= 2, z
         assert z["mean_ratio"] == pytest.approx(1.0, abs=0.10), z
-    for z in spur["excitation"]["mesh_stiffness_fe_over_potential_energy"]:
-        assert z["ratio"] == pytest.approx(1.0, abs=0.10), z
+    # the two classic contact terms bracket the FE's contact: Yang & Lin's constant (stiffer) and
+    # Weber & Banaschek's load-dependent line contact (softer), on the same beams and foundation
+    for z in spur["stiffness"]["single_pair_fe_over_potential_energy_weber_banaschek"]:
+        assert z["mean_ratio"] > 1.0, z
+    for z in zones:
+        assert z["mean_ratio"] < 1.0, z
+    for yl, wb in zip(spur["excitation"]["mesh_stiffness_fe_over_potential_energy"],
+                      spur["excitation"]["mesh_stiffness_fe_over_potential_energy_weber_banaschek"]):
+        assert wb["ratio"] > 1.0 > yl["ratio"] > 0.88, (yl, wb)
     shares = spur["stiffness"]["potential_energy_compliance_shares_pitch_point"]
     assert sum(shares.values()) == pytest.approx(1.0, rel=1e-9)
     assert 0.35 < shares["fillet1"] + shares["fillet2"] < 0.75          # "about half" (Sainsot et al. 2004)

@@ -125,3 +125,23 @@ def test_against_iso_6336_single_stiffness():
     assert 0.8 < ratio < 1.2                                             # measured 1.18
     ratio_mesh = m["k_mesh"].mean() / 0.02 / iso["c_gamma_alpha_N_per_m2"]
     assert 0.8 < ratio_mesh < 1.2                                        # measured 1.15
+
+
+def test_weber_banaschek_contact_by_hand():
+    # Weber & Banaschek (1953): 1/k = 2 (1 - nu^2) / (pi E b) [ln(2 h1 / a) + ln(2 h2 / a) - nu / (1 - nu)],
+    # a = sqrt(8 F R (1 - nu^2) / (pi E b)); hand-evaluated at the pitch point of SPUR under 2 kN
+    from analytic.potential_energy import weber_banaschek_compliance
+    s = path_of_contact(SPUR)["C"]
+    rho1, rho2 = s, SPUR.line_of_action_length - s
+    R = rho1 * rho2 / (rho1 + rho2)
+    a = math.sqrt(8 * 2000.0 * R * 0.91 / (math.pi * E * 0.02))
+    expected = 2 * 0.91 / (math.pi * E * 0.02) * (2 * math.log(2 * 1.5e-3 / a) - 0.3 / 0.7)
+    assert weber_banaschek_compliance(SPUR, s, 1.5e-3, 1.5e-3, 2000.0, E, NU) == pytest.approx(expected, rel=1e-12)
+    # softer than Yang & Lin's constant term; per newton stiffer under a larger load (a grows as sqrt(F))
+    wb = pair_stiffness(SPUR, np.array([s]), E, NU, contact="weber-banaschek", force=2000.0)
+    yl = pair_stiffness(SPUR, np.array([s]), E, NU)
+    assert wb["hertz"][0] > 2 * yl["hertz"][0]
+    assert wb["bending1"][0] == yl["bending1"][0]
+    assert pair_stiffness(SPUR, np.array([s]), E, NU, contact="weber-banaschek", force=4000.0)["hertz"][0] < wb["hertz"][0]
+    with pytest.raises(ValueError, match="yang-lin, weber-banaschek"):
+        pair_stiffness(SPUR, np.array([s]), E, NU, contact="johnson")
