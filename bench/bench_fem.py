@@ -4,6 +4,7 @@
     python bench/bench_fem.py --levels 1.0 0.7 0.5 --positions 3
     python bench/bench_fem.py --hertz            # Hertz validation table only
     python bench/bench_fem.py --design designs/spur-iso.toml --levels 9 6 4 --near-field fe
+    python bench/bench_fem.py --design designs/spur-iso.toml --levels 13.5 9 7.2 6 --uniform   # growth scaled too
 
 A level scales both element sizes of the design's [mesh] (contact path, far field) by
 factor / contact_size_factor. Per level: mesh, assemble+factorise, influence time and DOFs
@@ -34,7 +35,7 @@ def peak_rss_gb():
     return max(self_kb, child_kb) / 1e6
 
 
-def run_level(design, factor, n_positions, near_field=None, size_max=None):
+def run_level(design, factor, n_positions, near_field=None, size_max=None, uniform=False):
     from dataclasses import replace
     from fem import mesh_stiffness as MS
     from fem import setup
@@ -43,6 +44,8 @@ def run_level(design, factor, n_positions, near_field=None, size_max=None):
     _, paths, spec, ext, F = setup.path_and_spec(design, pair, phi_all)
     spec = replace(spec, h_contact=factor * float(np.min(ext["b"])),
                    h_max=setup.level_size_max(design, factor) if size_max is None else size_max)
+    if uniform:        # the growth away from the path scales too: every size of the field by one factor
+        spec = replace(spec, growth=spec.growth * factor / design.mesh.contact_size_factor)
     E, nu, T = design.material.youngs_modulus_Pa, design.material.poisson_ratio, design.load.torque_pinion_N_m
     cand = setup.candidate_radius(ext, spec)
     near_field = design.fe.near_field if near_field is None else near_field
@@ -97,6 +100,8 @@ def main(argv=None):
     ap.add_argument("--hertz", action="store_true")
     ap.add_argument("--size-max-mm", type=float, default=None,
                     help="far-field element size of every level [mm] (default: scaled with the level)")
+    ap.add_argument("--uniform", action="store_true",
+                    help="scale [mesh] growth with the level too (every size of the field by one factor)")
     ap.add_argument("--near-field", default=None, help="fe | half-space (default: the design's [fe] near_field)")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "bench_fem.json"))
     args = ap.parse_args(argv)
@@ -116,7 +121,7 @@ def main(argv=None):
     for f in args.levels:
         t0 = time.perf_counter()
         lv = run_level(design, f, args.positions, args.near_field,
-                       None if args.size_max_mm is None else 1e-3 * args.size_max_mm)
+                       None if args.size_max_mm is None else 1e-3 * args.size_max_mm, args.uniform)
         lv["total_s"] = time.perf_counter() - t0
         levels.append(lv)
         b = lv["bodies"]
