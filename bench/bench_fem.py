@@ -54,7 +54,7 @@ def run_level(design, factor, n_positions):
     for i in inside[np.linspace(0, len(inside) - 1, n_positions + 2)[1:-1].round().astype(int)]:
         s1, s2 = setup.position_surfaces(bodies, cs, i, cand, reach[i])
         r = MS.solve_position(pair, float(phi_all[i]), s1, s2, T, E, nu, setup.GRID_SPACING_FACTOR * spec.h_contact)
-        rows.append({k: r[k] for k in ("phi_rad", "K_N_per_m", "delta_m", "F_N", "max_pressure_Pa",
+        rows.append({k: getattr(r, k) for k in ("phi_rad", "K_N_per_m", "delta_m", "F_N", "max_pressure_Pa",
                                         "contact_area_m2", "iterations", "n_active", "solve_s")})
     return dict(factor=factor, h_contact_m=spec.h_contact,
                 bodies=[dict(which=bd["which"], n_dofs=bd["n_dofs"], timing=bd["timing"],

@@ -61,7 +61,7 @@ def bores(radii_mm) -> None:
         E, nu = d.material.youngs_modulus_Pa, d.material.poisson_ratio
         k = PE.pair_stiffness(pair.pair, np.array([s]), E, nu, (r1 * 1e-3, r2))
         share = float((k["fillet1"][0] + k["fillet2"][0]) * k["k"][0])
-        print(f"{r1:9.2f}  {hf:4.2f}  {c['res']['K_N_per_m']:.4e}  {k['k'][0]:.4e}  {c['res']['K_N_per_m'] / k['k'][0]:.3f}"
+        print(f"{r1:9.2f}  {hf:4.2f}  {c['res'].K_N_per_m:.4e}  {k['k'][0]:.4e}  {c['res'].K_N_per_m / k['k'][0]:.3f}"
               f"   {share:.3f}", flush=True)
 
 

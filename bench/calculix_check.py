@@ -60,8 +60,8 @@ def main(argv=None):
     case = setup.one_position(design, args.factor, h_max=setup.level_size_max(design, args.factor))
     pair, bodies, r, cs, i, phi = case["pair"], case["bodies"], case["res"], case["cs"], case["i"], case["phi"]
     E, nu, T, a = case["E"], case["nu"], case["T"], case["a"]
-    print(f"position {i}: phi = {np.degrees(phi):.2f} deg, this code: K = {r['K_N_per_m']:.4e} N/m, "
-          f"rotation {r['rotation_rad']:.6e} rad, T = {T} N m, DOFs {bodies[0]['n_dofs']} + {bodies[1]['n_dofs']}")
+    print(f"position {i}: phi = {np.degrees(phi):.2f} deg, this code: K = {r.K_N_per_m:.4e} N/m, "
+          f"rotation {r.rotation_rad:.6e} rad, T = {T} N m, DOFs {bodies[0]['n_dofs']} + {bodies[1]['n_dofs']}")
     members = []
     for k, bd in enumerate(bodies):
         R, t = pair.transforms(phi, float(cs.transmission_error[i]))[k]
@@ -69,7 +69,7 @@ def main(argv=None):
                             flank_facets=bd["facets"]["contact_flank"], clamped_nodes=bd["fixed_nodes"]))
     wd = Path(args.workdir or tempfile.mkdtemp(prefix="ccx_"))
     wd.mkdir(parents=True, exist_ok=True)
-    deck = calculix.write_deck(wd / "position.inp", members, r["rotation_rad"], cs.point[i], 2.5 * float(np.max(a)),
+    deck = calculix.write_deck(wd / "position.inp", members, r.rotation_rad, cs.point[i], 2.5 * float(np.max(a)),
                                E, nu, args.penalty)
     print(f"deck: {deck} ({deck.stat().st_size / 1e6:.1f} MB)")
     if ccx is None:
@@ -85,12 +85,12 @@ def main(argv=None):
         return 1
     Mz = calculix.read_moment(wd / "position.dat")
     dt = time.perf_counter() - t0
-    ours = sum(bd["timing"]["assemble_factorise_s"] + bd["timing"]["influence_s"] for bd in bodies) + r["solve_s"]
+    ours = sum(bd["timing"]["assemble_factorise_s"] + bd["timing"]["influence_s"] for bd in bodies) + r.solve_s
     print(f"CalculiX: reaction torque {Mz:.3f} N m at the same rotation ({dt:.0f} s); "
           f"K_ccx / K ~ T_ccx / T = {abs(Mz) / T:.4f}")
     print(f"time on the same meshes (meshing excluded): CalculiX {dt:.1f} s, this code {ours:.1f} s "
           f"(assemble + factorise + influence solves of both bodies + contact solve): ratio {dt / ours:.1f}; "
-          f"each further position costs this code {r['solve_s']:.2f} s")
+          f"each further position costs this code {r.solve_s:.2f} s")
     return 0
 
 

@@ -40,6 +40,7 @@ from geometry.tooth_pair import normal_force
 from .contact import (ContactSurface, cell_average_matrix, contact_compliance, interpolation_matrix,
                       locate_on_surface, prepare_surface, solve_contact)
 from .elasticity import ClampedBody
+from .position import PositionSolution
 from .tooth_mesh import MeshSpec, densify, mesh_tooth, project_to_flank
 
 EZ = np.array([0.0, 0.0, 1.0])
@@ -279,10 +280,10 @@ def _border_cells(grid, cell_ok):
 
 
 def solve_position(pair, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, max_grow=3,
-                   scale0=1.5, max_iter=60, state=None) -> dict:
+                   scale0=1.5, max_iter=60, state=None) -> PositionSolution:
     """Solve one position; grows the grid while the contact touches its border (not a face edge).
 
-    Returns a dict of floats and small arrays (picklable); see module docstring.
+    Returns a :class:`fem.position.PositionSolution` (picklable); see module docstring.
     """
     t0 = time.perf_counter()
     scale = scale0
@@ -305,20 +306,16 @@ def solve_position(pair, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, ma
     delta = R * theta
     F = normal_force(torque, R)                  # the normal load the torque transmits at the TCA lever arm
     W1, W2 = cd["W"]
-    return dict(
-        phi_rad=float(phi1), rotation_rad=float(theta), delta_m=float(delta), F_N=float(F),
-        K_N_per_m=float(F / delta), torque_N_m=float(sol.load), lever_arm_m=float(R),
+    return PositionSolution(
+        **_located(phi1, cd), rotation_rad=float(theta), delta_m=float(delta), F_N=float(F),
+        K_N_per_m=float(F / delta), torque_N_m=float(sol.load),
         F_along_N_N=float(cd["along_N"] @ sol.lam_N), F_sum_N=float(sol.force_N),
         contact_area_m2=sol.area_m2, max_pressure_Pa=sol.max_pressure_Pa,
         ellipse_a_m=sol.ellipse["a_m"], ellipse_b_m=sol.ellipse["b_m"],
         pfit_a_m=sol.ellipse_pressure_fit["a_m"], pfit_b_m=sol.ellipse_pressure_fit["b_m"],
         pfit_p0_Pa=sol.ellipse_pressure_fit["p0_Pa"],
         iterations=int(sol.iterations), method=sol.method, n_active=int(sol.active.sum()),
-        n_cells=int(cd["n_cells"]), n_cells_dropped=cd["n_cells_dropped"],
-        contact_on_border=touching, grid_scale=scale,
-        hertz_a_m=cd["hertz"]["a_m"], hertz_b_m=cd["hertz"]["b_m"], hertz_p0_Pa=cd["hertz"]["p0_Pa"],
-        hertz_F_N=cd["hertz"]["F_N"],
-        contact_point_m=cd["K"], normal=cd["N"],
+        n_cells=int(cd["n_cells"]), contact_on_border=touching, grid_scale=scale,
         uv_m=cd["uv"], pressure_Pa=sol.pressure_Pa, active=sol.active,
         # nodal normal loads on the candidate nodes (global node ids) for the field solves
         loads_pinion=(surf1["nodes"], W1.T @ sol.lam_N, surf1["normals"]),
@@ -328,19 +325,17 @@ def solve_position(pair, phi1, surf1, surf2, torque, E, nu, spacing, n_sub=3, ma
         locate_max_m=cd["locate_max_m"], solve_s=time.perf_counter() - t0)
 
 
-def _no_contact(phi1, cd, t0):
-    nan = float("nan")
-    e = np.zeros(0)
-    return dict(phi_rad=float(phi1), rotation_rad=nan, delta_m=nan, F_N=0.0, K_N_per_m=nan, torque_N_m=0.0,
-                lever_arm_m=cd["R_lever"], contact_area_m2=0.0, max_pressure_Pa=0.0, ellipse_a_m=0.0,
-                ellipse_b_m=0.0, pfit_a_m=0.0, pfit_b_m=0.0, pfit_p0_Pa=0.0, iterations=0, method="none",
-                n_active=0, n_cells=0, n_cells_dropped=cd["n_cells_dropped"], contact_on_border=False,
-                grid_scale=0.0, hertz_a_m=cd["hertz"]["a_m"], hertz_b_m=cd["hertz"]["b_m"],
-                hertz_p0_Pa=cd["hertz"]["p0_Pa"], hertz_F_N=cd["hertz"]["F_N"], contact_point_m=cd["K"],
-                normal=cd["N"], uv_m=np.zeros((2, 0)), pressure_Pa=e, active=e.astype(bool),
-                loads_pinion=(e.astype(int), e, np.zeros((3, 0))), loads_gear=(e.astype(int), e, np.zeros((3, 0))),
-                pressure_nodes_pinion=(e.astype(int), e), pressure_nodes_gear=(e.astype(int), e),
-                locate_max_m=0.0, solve_s=time.perf_counter() - t0)
+def _located(phi1, cd) -> dict:
+    """The fields a position has with or without contact: where it is and what the TCA and Hertz predict."""
+    hz = cd["hertz"]
+    return dict(phi_rad=float(phi1), lever_arm_m=float(cd["R_lever"]), n_cells_dropped=cd["n_cells_dropped"],
+                hertz_a_m=hz["a_m"], hertz_b_m=hz["b_m"], hertz_p0_Pa=hz["p0_Pa"], hertz_F_N=hz["F_N"],
+                contact_point_m=cd["K"], normal=cd["N"])
+
+
+def _no_contact(phi1, cd, t0) -> PositionSolution:
+    """A position without load-carrying contact: the type's defaults (NaN stiffness, no loads)."""
+    return PositionSolution(**_located(phi1, cd), solve_s=time.perf_counter() - t0)
 
 
 def _nodal_pressure(W, lam, area, nodes):

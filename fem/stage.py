@@ -19,6 +19,7 @@ from runner.atomic import write_json
 
 from . import mesh_stiffness as MS
 from . import output, sizing
+from .position import PositionSolution
 from .setup import GRID_SPACING_FACTOR, N_SUB, candidate_radius, fe_positions, pair_of, path_and_spec, position_surfaces, reach
 
 
@@ -36,7 +37,7 @@ def body_item(args: dict) -> dict:
                            args["candidate_radius"], solver=args.get("solver", "pardiso"))
 
 
-def position_item(args: dict) -> dict:
+def position_item(args: dict) -> PositionSolution:
     """Item 'pos-NNN': one contact solve."""
     return MS.solve_position(args["pair"], args["phi"], args["s1"], args["s2"], args["torque"], args["E"],
                              args["nu"], args["spacing"], n_sub=N_SUB, max_iter=args.get("max_iter", 60),
@@ -74,12 +75,12 @@ def compute(design, inputs, ctx):
     pos = ctx.map_items(position_item, items, keys=[f"pos-{i:03d}" for i in range(len(items))],
                         desc="contact positions")
     light = [{k: v for k, v in bd.items() if k != "surface"} for bd in bodies]
-    fields = ctx.map_items(fields_item, [dict(body=light[0], loads=[r["loads_pinion"] for r in pos], E=E, nu=nu,
+    fields = ctx.map_items(fields_item, [dict(body=light[0], loads=[r.loads_pinion for r in pos], E=E, nu=nu,
                                               solver=solver),
-                                         dict(body=light[1], loads=[r["loads_gear"] for r in pos], E=E, nu=nu,
+                                         dict(body=light[1], loads=[r.loads_gear for r in pos], E=E, nu=nu,
                                               solver=solver)],
                            keys=["fields-pinion", "fields-gear"], desc="fields for VTU")
-    arr = lambda k, dt=float: np.array([r[k] for r in pos], dtype=dt)
+    arr = lambda k, dt=float: np.array([getattr(r, k) for r in pos], dtype=dt)
     in_contact = arr("n_active", int) > 0
     K = np.where(in_contact, arr("K_N_per_m"), 0.0)
     out = dict(
@@ -90,11 +91,11 @@ def compute(design, inputs, ctx):
         hertz_a_m=arr("hertz_a_m"), hertz_b_m=arr("hertz_b_m"), hertz_p0_Pa=arr("hertz_p0_Pa"),
         lever_arm_m=arr("lever_arm_m"), torque_N_m=arr("torque_N_m"), n_active=arr("n_active", int),
         n_cells=arr("n_cells", int), contact_on_border=arr("contact_on_border", bool),
-        contact_point_m=np.array([r["contact_point_m"] for r in pos]), solve_s=arr("solve_s"),
+        contact_point_m=np.array([r.contact_point_m for r in pos]), solve_s=arr("solve_s"),
         mesh=dict(h_contact_m=spec.h_contact, band_m=spec.band, h_max_m=spec.h_max, growth=spec.growth),
         bodies=[dict(which=bd["which"], doflocs=bd["doflocs"], t=bd["t"], quality=bd["quality"],
                      timing=bd["timing"], n_dofs=bd["n_dofs"]) for bd in bodies],
-        pressure_nodes=[(r["pressure_nodes_pinion"], r["pressure_nodes_gear"]) for r in pos],
+        pressure_nodes=[(r.pressure_nodes_pinion, r.pressure_nodes_gear) for r in pos],
         fields=fields, geometry=dict(tca_r["geometry"]) if tca_r else None,
         gear_type=tca_r["gear_type"] if tca_r else pair.gear_type,
         transmission_error_rad=np.asarray(cs.transmission_error, float),

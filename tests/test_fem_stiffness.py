@@ -27,20 +27,20 @@ def pair():
 @pytest.mark.slow
 def test_stiffness_positive_and_of_the_papers_order(pair):
     r = pair["res"]
-    assert r["n_active"] > 3 and r["method"] == "pdas"
-    assert 3e7 < r["K_N_per_m"] < 3e9
-    assert r["delta_m"] > 0 and r["rotation_rad"] > 0
+    assert r.n_active > 3 and r.method == "pdas"
+    assert 3e7 < r.K_N_per_m < 3e9
+    assert r.delta_m > 0 and r.rotation_rad > 0
 
 
 @pytest.mark.slow
 def test_torque_equilibrium(pair):
     r = pair["res"]
-    assert r["torque_N_m"] == pytest.approx(pair["T"], rel=1e-9)
+    assert r.torque_N_m == pytest.approx(pair["T"], rel=1e-9)
     # the contact forces' resultant along N ~ T / R (the cells' lever arms and normals differ
     # a little from the TCA point's); F_N is T / R by definition
-    assert r["F_N"] == pytest.approx(pair["T"] / r["lever_arm_m"], rel=1e-12)
-    assert r["F_along_N_N"] == pytest.approx(r["F_N"], rel=0.08)
-    assert r["F_along_N_N"] <= r["F_sum_N"]
+    assert r.F_N == pytest.approx(pair["T"] / r.lever_arm_m, rel=1e-12)
+    assert r.F_along_N_N == pytest.approx(r.F_N, rel=0.08)
+    assert r.F_along_N_N <= r.F_sum_N
 
 
 @pytest.mark.slow
@@ -49,8 +49,8 @@ def test_direct_solve_closes_the_gaps(pair):
     r = pair["res"]
     s1, s2 = pair["s"]
     cd = MS.contact_data(pair["pair"], pair["phi"], s1, s2, pair["T"], pair["E"], pair["nu"], pair["spacing"],
-                         r["grid_scale"], 3)
-    lam = r["pressure_Pa"] * cd["area"]
+                         r.grid_scale, 3)
+    lam = r.pressure_Pa * cd["area"]
     W1, W2 = cd["W"]
     un = 0.0
     for body, W, s in ((pair["bodies"][0], W1, s1), (pair["bodies"][1], W2, s2)):
@@ -59,11 +59,11 @@ def test_direct_solve_closes_the_gaps(pair):
         u = f["displacement_m"][0].astype(float)           # (n_nodes, 3)
         u_n = np.einsum("ij,ji->i", u[s["nodes"]], s["normals"])   # outward normal displacement
         un = un - W @ u_n          # inward (-n) motion of the flank under the contact forces
-    w = cd["g0"] - cd["m"] * r["rotation_rad"] + un
-    act = r["active"]
+    w = cd["g0"] - cd["m"] * r.rotation_rad + un
+    act = r.active
     # gaps of active cells close to within 2 % of the approach; open cells stay open
-    assert np.max(np.abs(w[act])) < 0.02 * r["delta_m"]
-    assert np.min(w[~act], initial=0.0) > -0.02 * r["delta_m"]
+    assert np.max(np.abs(w[act])) < 0.02 * r.delta_m
+    assert np.min(w[~act], initial=0.0) > -0.02 * r.delta_m
 
 
 def test_preflight_rejects_p1_and_oversized_meshes(design_variant):
@@ -104,5 +104,5 @@ def test_independent_coarser_mesh_gives_the_same_stiffness(pair):
     r = coarse["res"]
     # 1.6 b against 1.2 b: 4.5 % apart on the 160 deg layout (1.1879e8 / 1.1367e8 N/m; the 0.6 b
     # default gives 1.11e8 there), 2 % on HX2: coarse-mesh discretisation, converging (docs/fem.md)
-    assert r["K_N_per_m"] == pytest.approx(pair["res"]["K_N_per_m"], rel=0.06)
-    assert r["K_N_per_m"] > pair["res"]["K_N_per_m"]           # coarser is stiffer (monotone convergence)
+    assert r.K_N_per_m == pytest.approx(pair["res"].K_N_per_m, rel=0.06)
+    assert r.K_N_per_m > pair["res"].K_N_per_m           # coarser is stiffer (monotone convergence)
