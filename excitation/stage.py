@@ -47,7 +47,7 @@ def _from_fe(design, inputs):
     raw_phase = np.mod((phi_s - phi_s[0]) * z1, 2 * math.pi)
     return dict(a=a, b=b, phase=phase, k_superposed=k, pairs=pairs, fit_rms=r_rms, fit_max=r_max, pitch_rad=pitch,
                 raw_phase=raw_phase, raw_k=k_at_samples, single_phi=phi_s, single_K=K_s,
-                contact_ratio=float(tca.get("contact_ratio", mesh_stiffness.contact_ratio(phi_s[-1] - phi_s[0], pitch))),
+                contact_ratio=float(tca.contact_ratio),
                 references=stiff.get("references") or {})
 
 
@@ -107,7 +107,7 @@ def line_of_action(design, inputs) -> tuple:
     if design.excitation.stiffness_source == "fe":
         tca = inputs["tca"]
         # NaN where the modelled pair has no contact (the ends of an involute engagement)
-        return (float(np.nanmean(np.abs(tca["lever_arm_m"]))), float(np.nanmean(np.abs(tca["lever_arm_gear_m"]))),
+        return (float(np.nanmean(np.abs(tca.lever_arm_m))), float(np.nanmean(np.abs(tca.lever_arm_gear_m))),
                 "contact analysis k . (K x n), as the FE stiffness is defined")
     dy = design.dynamics
     return dy.base_radius_pinion_m, dy.base_radius_gear_m, "[dynamics] base_radius_* (the paper's Table 2 lever arms)"

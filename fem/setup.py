@@ -23,7 +23,7 @@ def pair_of(design, tca_result=None):
     """The design's :class:`geometry.tooth_pair.ToothPair` (rebuilt from the tca result if given)."""
     from geometry import tooth_pair
     if tca_result is not None:
-        return tooth_pair.from_record(tca_result["gear_type"], dict(tca_result["geometry"]))
+        return tooth_pair.from_record(tca_result.gear_type, dict(tca_result.geometry))
     return tooth_pair.from_design(design)
 
 
@@ -41,8 +41,8 @@ def path_and_spec(design, pair, phi_fe):
 
 
 def fe_positions(design, pair, tca_result=None):
-    if tca_result is not None and "fe_positions_rad" in tca_result:
-        return np.asarray(tca_result["fe_positions_rad"], float)
+    if tca_result is not None:
+        return np.asarray(tca_result.fe_positions_rad, float)
     return pair.fe_positions(design.fe.positions, design.fe.engagement_rad)
 
 

@@ -64,7 +64,7 @@ def compute(design, inputs, ctx):
                                             candidate_radius=cand, solver=solver) for w in ("pinion", "gear")],
                            keys=["body-pinion", "body-gear"], desc="mesh, factorise, influence")
     # the unloaded contact at the FE positions, as the contact analysis found it
-    cs = tca_r["fe_contact_states"] if tca_r and "fe_contact_states" in tca_r else pair.contact_states(phi_fe)
+    cs = tca_r.fe_contact_states if tca_r else pair.contact_states(phi_fe)
     beyond = reach(pair, cs, F_nom, E, nu)
     spacing = GRID_SPACING_FACTOR * spec.h_contact
     items = []
@@ -96,12 +96,11 @@ def compute(design, inputs, ctx):
         bodies=[dict(which=bd["which"], doflocs=bd["doflocs"], t=bd["t"], quality=bd["quality"],
                      timing=bd["timing"], n_dofs=bd["n_dofs"]) for bd in bodies],
         pressure_nodes=[(r.pressure_nodes_pinion, r.pressure_nodes_gear) for r in pos],
-        fields=fields, geometry=dict(tca_r["geometry"]) if tca_r else None,
-        gear_type=tca_r["gear_type"] if tca_r else pair.gear_type,
+        fields=fields, geometry=dict(tca_r.geometry) if tca_r else None,
+        gear_type=tca_r.gear_type if tca_r else pair.gear_type,
         transmission_error_rad=np.asarray(cs.transmission_error, float),
         references=_references(pair, phi_fe, design),
-        ellipse_cut_fraction=(np.asarray(tca_r["fe_ellipse_cut_fraction"], float)
-                              if tca_r and "fe_ellipse_cut_fraction" in tca_r else None),
+        ellipse_cut_fraction=np.asarray(tca_r.fe_ellipse_cut_fraction, float) if tca_r else None,
     )
     return out
 

@@ -1,7 +1,7 @@
 """Stage 'tca': tooth surfaces, unloaded tooth contact analysis, Hertz ellipses, FE positions.
 
 ``preflight`` refuses infeasible designs before any work (DesignError naming the [gear] / [fe]
-keys); ``compute`` returns plain arrays (SI); ``write`` writes summary.json, tca.csv,
+keys); ``compute`` returns a :class:`geometry.results.CircularArcTca` (SI); ``write`` writes summary.json, tca.csv,
 fe_positions.csv and the contact-path / ellipse figures.
 """
 from __future__ import annotations
@@ -19,6 +19,7 @@ from . import ellipse_edges, feasibility, interference, tca
 from .columns import write_columns
 from .from_design import pair_geometry
 from .params import GearPairGeometry, GeometryError
+from .results import CircularArcTca
 
 N_PATH = 65           # path samples over the engagement window
 FE_TOLERANCE_DEG = 1.0
@@ -156,105 +157,105 @@ def compute(design, inputs, ctx):
     cuts = ellipse_edges.ellipse_cuts(gp, cs, hz)
     fe_states = tca.contact_states(gp, fe_phi, strict=False)     # handed to the FE stage
     cuts_fe = ellipse_edges.ellipse_cuts(gp, fe_states, tca.hertz_along_path(fe_states, F, E, nu))
-    return {
-        "sections": sections,
-        "clearance": dataclasses.asdict(clearance),
-        "ellipse_cuts": cuts, "fe_ellipse_cut_fraction": cuts_fe["area"],
-        "fe_ellipse_cut_edge": [ellipse_edges.worst_edge(cuts_fe, i) for i in range(len(fe_phi))],
-        "geometry": dataclasses.asdict(gp), "gear_type": "circular-arc",
-        "phi_rad": phi,
-        "contact_point_m": cs.point, "normal": cs.normal,
-        "contact_point_pinion_m": cs.point_pinion, "contact_point_gear_m": cs.point_gear,
-        "surface_params": cs.params,
-        "lever_arm_m": cs.lever_arm1, "lever_arm_gear_m": cs.lever_arm2,
-        "transmission_error_rad": cs.transmission_error,
-        "normal_misalignment": cs.normal_misalignment,
-        "curvature_1_per_m": cs.kappa, "curvature_directions": cs.directions,
-        "meshing_slope_m": tca.meshing_slope(gp, phi),
-        "hertz_a_m": np.asarray(hz["a"]), "hertz_b_m": np.asarray(hz["b"]),
-        "hertz_p0_Pa": np.asarray(hz["p0"]), "hertz_approach_m": np.asarray(hz["approach"]),
-        "face_coord_pinion_m": zc1, "face_coord_gear_m": zc2,
-        "profile_coord_pinion_m": prof1, "profile_coord_gear_m": prof2,
-        "engagement_rad": (float(a), float(b)), "engagement_angle_rad": float(b - a),
-        "contact_ratio": float((b - a) / gp.angular_pitch1), "pitch_rad": float(gp.angular_pitch1),
-        "pairs_in_contact": tca.pairs_in_contact(gp, phi),
-        "fe_positions_rad": fe_phi, "fe_engagement_rad": float(span), "fe_contact_states": fe_states,
-        "nominal_force_N": F, "E_Pa": E, "poisson_ratio": nu,
-        "tip_thickness_pinion_m": float(checks["tip_thickness1_m"]), "tip_thickness_gear_m": gear_tip,
-        "envelope_trimmed_fraction": checks["envelope"]["trimmed_fraction"],
-    }
+    return CircularArcTca(
+        sections=sections,
+        clearance=dataclasses.asdict(clearance),
+        ellipse_cuts=cuts, fe_ellipse_cut_fraction=cuts_fe["area"],
+        fe_ellipse_cut_edge=[ellipse_edges.worst_edge(cuts_fe, i) for i in range(len(fe_phi))],
+        geometry=dataclasses.asdict(gp), gear_type="circular-arc",
+        phi_rad=phi,
+        contact_point_m=cs.point, normal=cs.normal,
+        contact_point_pinion_m=cs.point_pinion, contact_point_gear_m=cs.point_gear,
+        surface_params=cs.params,
+        lever_arm_m=cs.lever_arm1, lever_arm_gear_m=cs.lever_arm2,
+        transmission_error_rad=cs.transmission_error,
+        normal_misalignment=cs.normal_misalignment,
+        curvature_1_per_m=cs.kappa, curvature_directions=cs.directions,
+        meshing_slope_m=tca.meshing_slope(gp, phi),
+        hertz_a_m=np.asarray(hz["a"]), hertz_b_m=np.asarray(hz["b"]),
+        hertz_p0_Pa=np.asarray(hz["p0"]), hertz_approach_m=np.asarray(hz["approach"]),
+        face_coord_pinion_m=zc1, face_coord_gear_m=zc2,
+        profile_coord_pinion_m=prof1, profile_coord_gear_m=prof2,
+        engagement_rad=(float(a), float(b)), engagement_angle_rad=float(b - a),
+        contact_ratio=float((b - a) / gp.angular_pitch1), pitch_rad=float(gp.angular_pitch1),
+        pairs_in_contact=tca.pairs_in_contact(gp, phi),
+        fe_positions_rad=fe_phi, fe_engagement_rad=float(span), fe_contact_states=fe_states,
+        nominal_force_N=F, E_Pa=E, poisson_ratio=nu,
+        tip_thickness_pinion_m=float(checks["tip_thickness1_m"]), tip_thickness_gear_m=gear_tip,
+        envelope_trimmed_fraction=checks["envelope"]["trimmed_fraction"],
+    )
 
 
 def summary(r):
-    other = _for_type(r.get("gear_type", "circular-arc"))
+    other = _for_type(r.gear_type)
     if other:
         return other.summary(r)
-    g = r["geometry"]
+    g = r.geometry
     return dict(
         design_layout=g["name"],
-        engagement_angle_deg=math.degrees(r["engagement_angle_rad"]),
-        meshing_in_deg=math.degrees(r["engagement_rad"][0]), meshing_out_deg=math.degrees(r["engagement_rad"][1]),
-        contact_ratio=r["contact_ratio"], pitch_deg=math.degrees(r["pitch_rad"]),
-        pairs_in_contact_min=int(np.min(r["pairs_in_contact"])), pairs_in_contact_max=int(np.max(r["pairs_in_contact"])),
-        lever_arm_pinion_m=float(np.mean(r["lever_arm_m"])), lever_arm_gear_m=float(np.mean(r["lever_arm_gear_m"])),
-        lever_arm_variation_m=float(np.ptp(r["lever_arm_m"])),
-        max_abs_transmission_error_rad=float(np.max(np.abs(r["transmission_error_rad"]))),
-        max_normal_misalignment=float(np.max(r["normal_misalignment"])),
-        min_meshing_slope_m=float(np.min(r["meshing_slope_m"])),
-        curvature_min_1_per_m=float(np.min(r["curvature_1_per_m"][:, 0])),
-        curvature_max_1_per_m=float(np.max(r["curvature_1_per_m"][:, 1])),
-        nominal_force_N=r["nominal_force_N"],
-        hertz_a_max_m=float(np.max(r["hertz_a_m"])), hertz_b_max_m=float(np.max(r["hertz_b_m"])),
-        hertz_p0_max_Pa=float(np.max(r["hertz_p0_Pa"])), hertz_approach_max_m=float(np.max(r["hertz_approach_m"])),
-        fe_positions=int(len(r["fe_positions_rad"])), fe_engagement_deg=math.degrees(r["fe_engagement_rad"]),
-        tip_thickness_pinion_m=r["tip_thickness_pinion_m"], tip_thickness_gear_m=r["tip_thickness_gear_m"],
-        envelope_trimmed_fraction=r["envelope_trimmed_fraction"],
+        engagement_angle_deg=math.degrees(r.engagement_angle_rad),
+        meshing_in_deg=math.degrees(r.engagement_rad[0]), meshing_out_deg=math.degrees(r.engagement_rad[1]),
+        contact_ratio=r.contact_ratio, pitch_deg=math.degrees(r.pitch_rad),
+        pairs_in_contact_min=int(np.min(r.pairs_in_contact)), pairs_in_contact_max=int(np.max(r.pairs_in_contact)),
+        lever_arm_pinion_m=float(np.mean(r.lever_arm_m)), lever_arm_gear_m=float(np.mean(r.lever_arm_gear_m)),
+        lever_arm_variation_m=float(np.ptp(r.lever_arm_m)),
+        max_abs_transmission_error_rad=float(np.max(np.abs(r.transmission_error_rad))),
+        max_normal_misalignment=float(np.max(r.normal_misalignment)),
+        min_meshing_slope_m=float(np.min(r.meshing_slope_m)),
+        curvature_min_1_per_m=float(np.min(r.curvature_1_per_m[:, 0])),
+        curvature_max_1_per_m=float(np.max(r.curvature_1_per_m[:, 1])),
+        nominal_force_N=r.nominal_force_N,
+        hertz_a_max_m=float(np.max(r.hertz_a_m)), hertz_b_max_m=float(np.max(r.hertz_b_m)),
+        hertz_p0_max_Pa=float(np.max(r.hertz_p0_Pa)), hertz_approach_max_m=float(np.max(r.hertz_approach_m)),
+        fe_positions=int(len(r.fe_positions_rad)), fe_engagement_deg=math.degrees(r.fe_engagement_rad),
+        tip_thickness_pinion_m=r.tip_thickness_pinion_m, tip_thickness_gear_m=r.tip_thickness_gear_m,
+        envelope_trimmed_fraction=r.envelope_trimmed_fraction,
         face_centre_pinion_m=g["face_centre1"], face_centre_gear_m=g["face_centre2"],
-        min_clearance_mm=r["clearance"]["min_clearance_m"] * 1e3,
-        min_clearance_where=r["clearance"]["where"],
-        working_contact_gap_min_mm=r["clearance"]["working_gap_min_m"] * 1e3,
-        ellipse_cut_fraction_max=float(np.max(r["ellipse_cuts"]["area"])),
-        ellipse_cut_fraction_mean=float(np.mean(r["ellipse_cuts"]["area"])),
-        ellipse_cut_load_fraction_max=float(np.max(r["ellipse_cuts"]["load"])),
-        ellipse_cut_worst_edge=ellipse_edges.worst_edge(r["ellipse_cuts"], int(np.argmax(r["ellipse_cuts"]["area"]))),
-        fe_positions_edge_contact=int(np.sum(r["fe_ellipse_cut_fraction"] > ellipse_edges.EDGE_CONTACT_FRACTION)),
+        min_clearance_mm=r.clearance["min_clearance_m"] * 1e3,
+        min_clearance_where=r.clearance["where"],
+        working_contact_gap_min_mm=r.clearance["working_gap_min_m"] * 1e3,
+        ellipse_cut_fraction_max=float(np.max(r.ellipse_cuts["area"])),
+        ellipse_cut_fraction_mean=float(np.mean(r.ellipse_cuts["area"])),
+        ellipse_cut_load_fraction_max=float(np.max(r.ellipse_cuts["load"])),
+        ellipse_cut_worst_edge=ellipse_edges.worst_edge(r.ellipse_cuts, int(np.argmax(r.ellipse_cuts["area"]))),
+        fe_positions_edge_contact=int(np.sum(r.fe_ellipse_cut_fraction > ellipse_edges.EDGE_CONTACT_FRACTION)),
     )
 
 
 def write(result, outdir, design):
-    other = _for_type(result.get("gear_type", "circular-arc"))
+    other = _for_type(result.gear_type)
     if other:
         return other.write(result, outdir, design)
     from . import plots
     write_json(outdir / "summary.json", summary(result))
     r = result
-    cols = [("phi_rad", r["phi_rad"])]
-    cols += [(f"contact_{c}_m", r["contact_point_m"][:, i]) for i, c in enumerate("xyz")]
-    cols += [(f"normal_{c}", r["normal"][:, i]) for i, c in enumerate("xyz")]
-    cols += [("lever_arm_pinion_m", r["lever_arm_m"]), ("lever_arm_gear_m", r["lever_arm_gear_m"]),
-             ("transmission_error_rad", r["transmission_error_rad"]),
-             ("curvature_min_1_per_m", r["curvature_1_per_m"][:, 0]), ("curvature_max_1_per_m", r["curvature_1_per_m"][:, 1]),
-             ("hertz_a_m", r["hertz_a_m"]), ("hertz_b_m", r["hertz_b_m"]), ("hertz_p0_Pa", r["hertz_p0_Pa"]),
-             ("hertz_approach_m", r["hertz_approach_m"]),
-             ("face_coord_pinion_m", r["face_coord_pinion_m"]), ("face_coord_gear_m", r["face_coord_gear_m"]),
-             ("ellipse_cut_fraction", r["ellipse_cuts"]["area"]), ("ellipse_cut_load_fraction", r["ellipse_cuts"]["load"])]
-    cols += [(f"ellipse_cut_{k}", r["ellipse_cuts"][k]) for k in r["ellipse_cuts"] if k not in ("area", "load")]
-    cols += [("pairs_in_contact", r["pairs_in_contact"])]
+    cols = [("phi_rad", r.phi_rad)]
+    cols += [(f"contact_{c}_m", r.contact_point_m[:, i]) for i, c in enumerate("xyz")]
+    cols += [(f"normal_{c}", r.normal[:, i]) for i, c in enumerate("xyz")]
+    cols += [("lever_arm_pinion_m", r.lever_arm_m), ("lever_arm_gear_m", r.lever_arm_gear_m),
+             ("transmission_error_rad", r.transmission_error_rad),
+             ("curvature_min_1_per_m", r.curvature_1_per_m[:, 0]), ("curvature_max_1_per_m", r.curvature_1_per_m[:, 1]),
+             ("hertz_a_m", r.hertz_a_m), ("hertz_b_m", r.hertz_b_m), ("hertz_p0_Pa", r.hertz_p0_Pa),
+             ("hertz_approach_m", r.hertz_approach_m),
+             ("face_coord_pinion_m", r.face_coord_pinion_m), ("face_coord_gear_m", r.face_coord_gear_m),
+             ("ellipse_cut_fraction", r.ellipse_cuts["area"]), ("ellipse_cut_load_fraction", r.ellipse_cuts["load"])]
+    cols += [(f"ellipse_cut_{k}", r.ellipse_cuts[k]) for k in r.ellipse_cuts if k not in ("area", "load")]
+    cols += [("pairs_in_contact", r.pairs_in_contact)]
     write_columns(outdir / "tca.csv", cols)
     with open(outdir / "fe_positions.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["index", "phi_rad", "phi_deg", "phi_from_meshing_in_deg", "ellipse_cut_fraction", "ellipse_cut_by"])
-        for i, p in enumerate(r["fe_positions_rad"]):
-            w.writerow([i, f"{p:.12e}", f"{math.degrees(p):.6f}", f"{math.degrees(p - r['fe_positions_rad'][0]):.6f}",
-                        f"{r['fe_ellipse_cut_fraction'][i]:.4f}", r["fe_ellipse_cut_edge"][i]])
+        for i, p in enumerate(r.fe_positions_rad):
+            w.writerow([i, f"{p:.12e}", f"{math.degrees(p):.6f}", f"{math.degrees(p - r.fe_positions_rad[0]):.6f}",
+                        f"{r.fe_ellipse_cut_fraction[i]:.4f}", r.fe_ellipse_cut_edge[i]])
     plots.contact_path(r, outdir / "contact_path_pinion.png", "pinion")
     plots.contact_path(r, outdir / "contact_path_gear.png", "gear")
     plots.contact_ellipses(r, outdir / "contact_ellipses.png")
     plots.ellipse_cuts(r, outdir / "contact_ellipse_cut.png")
     from . import pair_figure
-    gp = GearPairGeometry(**r["geometry"])
-    mid = len(r["phi_rad"]) // 2
-    sections = r["sections"]
-    pair_figure.tooth_pair(gp, float(r["phi_rad"][mid]), r["contact_point_m"][mid], r["normal"][mid],
+    gp = GearPairGeometry(**r.geometry)
+    mid = len(r.phi_rad) // 2
+    sections = r.sections
+    pair_figure.tooth_pair(gp, float(r.phi_rad[mid]), r.contact_point_m[mid], r.normal[mid],
                            outdir / "tooth_pair.png", sections)
     pair_figure.export_solids(gp, outdir, sections)

@@ -89,14 +89,14 @@ def test_stage_preflight_and_compute(design_variant, tmp_path):
         def log(self, msg):
             pass
     r = stage.compute(ok, {}, Ctx())
-    gp = params.GearPairGeometry(**r["geometry"])
+    gp = params.GearPairGeometry(**r.geometry)
     a, b = tca.engagement_window(gp)
-    assert r["engagement_rad"] == pytest.approx((a, b))
-    fe = r["fe_positions_rad"]
+    assert r.engagement_rad == pytest.approx((a, b))
+    fe = r.fe_positions_rad
     assert len(fe) == 8 and fe[-1] - fe[0] == pytest.approx(math.radians(120)) and 0.5 * (fe[0] + fe[-1]) == pytest.approx(0.5 * (a + b))
-    assert r["nominal_force_N"] == pytest.approx(100.0 / r["lever_arm_m"][0])
+    assert r.nominal_force_N == pytest.approx(100.0 / r.lever_arm_m[0])
     for k, shape in (("contact_point_m", 3), ("normal", 3), ("curvature_1_per_m", 2)):
-        assert r[k].shape == (len(r["phi_rad"]), shape)
+        assert getattr(r, k).shape == (len(r.phi_rad), shape)
     stage.write(r, tmp_path, ok)
     for f in ("summary.json", "tca.csv", "fe_positions.csv", "contact_path_pinion.png", "contact_path_gear.png",
               "contact_ellipses.png"):

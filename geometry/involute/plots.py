@@ -11,13 +11,13 @@ def sections_figure(r, path):
     import matplotlib.pyplot as plt
     from geometry import tooth_pair
     from .section import tooth_section
-    ip = tooth_pair.from_record("involute", r["geometry"]).pair
+    ip = tooth_pair.from_record("involute", r.geometry).pair
     fig, ax = plt.subplots(1, 2, figsize=(10, 5))
     for k, (i, name) in enumerate(((1, "pinion"), (2, "wheel"))):
         xy, _ = tooth_section(ip, i)
         ax[k].plot(xy[:, 0] * 1e3, xy[:, 1] * 1e3, "k-", lw=1)
         for key, ls in (("base", ":"), ("form", "--"), ("tip", "-."), ("root", "-")):
-            rad = r["radii_m"]["pinion" if i == 1 else "gear"][key]
+            rad = r.radii_m["pinion" if i == 1 else "gear"][key]
             t = np.linspace(-0.6, 0.6, 100) * 2 * np.pi / ip.gear(i).teeth
             ax[k].plot(rad * np.sin(t) * 1e3, rad * np.cos(t) * 1e3, ls, lw=0.7, label=f"{key} r = {rad * 1e3:.3f} mm")
         ax[k].set_aspect("equal")
@@ -25,8 +25,8 @@ def sections_figure(r, path):
         ax[k].set_xlabel("x [mm]")
         ax[k].set_ylabel("y [mm]")
         ax[k].legend(fontsize=7)
-    fig.suptitle(f"eps_alpha = {r['eps_alpha']:.4f}, eps_beta = {r['eps_beta']:.4f}, "
-                 f"contact ratio of the FE window {r['contact_ratio']:.4f}")
+    fig.suptitle(f"eps_alpha = {r.eps_alpha:.4f}, eps_beta = {r.eps_beta:.4f}, "
+                 f"contact ratio of the FE window {r.contact_ratio:.4f}")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
