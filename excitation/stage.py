@@ -23,7 +23,7 @@ def _from_fe(design, inputs):
     stiff, tca = inputs["stiffness"], inputs["tca"]
     z1 = design.gear.teeth_pinion
     pitch = 2.0 * math.pi / z1
-    phi_s, K_s = np.asarray(stiff["phi_rad"]), np.asarray(stiff["K_N_per_m"])
+    phi_s, K_s = np.asarray(stiff.phi_rad), np.asarray(stiff.K_N_per_m)
     # meshing-in and meshing-out put the contact point on a tooth edge (or, on the crossed-axes
     # gear, on its face end where the flank is not the exact envelope): the zeros leading and
     # trailing the curve are its ends; a zero between positions in contact is a hole
@@ -48,7 +48,7 @@ def _from_fe(design, inputs):
     return dict(a=a, b=b, phase=phase, k_superposed=k, pairs=pairs, fit_rms=r_rms, fit_max=r_max, pitch_rad=pitch,
                 raw_phase=raw_phase, raw_k=k_at_samples, single_phi=phi_s, single_K=K_s,
                 contact_ratio=float(tca.contact_ratio),
-                references=stiff.get("references") or {})
+                references=stiff.references)
 
 
 def compute(design, inputs, ctx):

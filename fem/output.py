@@ -17,15 +17,15 @@ def write_files(r, summary: dict, outdir) -> None:
         w = csv.writer(fh)
         w.writerow(["phi_rad", "phi_deg", "K_N_per_m", "delta_m", "F_N", "rotation_rad", "contact_area_m2",
                     "max_pressure_Pa", "ellipse_a_m", "ellipse_b_m", "iterations", "in_contact"])
-        for i in range(len(r["phi_rad"])):
-            w.writerow([f"{r['phi_rad'][i]:.10e}", f"{math.degrees(r['phi_rad'][i]):.4f}", f"{r['K_N_per_m'][i]:.6e}",
-                        f"{r['delta_m'][i]:.6e}", f"{r['F_N'][i]:.6e}", f"{r['rotation_rad'][i]:.6e}",
-                        f"{r['contact_area_m2'][i]:.6e}", f"{r['max_pressure_Pa'][i]:.6e}",
-                        f"{r['ellipse_a_m'][i]:.6e}", f"{r['ellipse_b_m'][i]:.6e}", int(r["iterations"][i]),
-                        int(r["in_contact"][i])])
+        for i in range(len(r.phi_rad)):
+            w.writerow([f"{r.phi_rad[i]:.10e}", f"{math.degrees(r.phi_rad[i]):.4f}", f"{r.K_N_per_m[i]:.6e}",
+                        f"{r.delta_m[i]:.6e}", f"{r.F_N[i]:.6e}", f"{r.rotation_rad[i]:.6e}",
+                        f"{r.contact_area_m2[i]:.6e}", f"{r.max_pressure_Pa[i]:.6e}",
+                        f"{r.ellipse_a_m[i]:.6e}", f"{r.ellipse_b_m[i]:.6e}", int(r.iterations[i]),
+                        int(r.in_contact[i])])
     _plot(r, outdir / "stiffness.png")
     from .mesh_figure import mesh_picture
-    mesh_picture(r["bodies"], outdir / "mesh.png")
+    mesh_picture(r.bodies, outdir / "mesh.png")
     _write_vtu(r, outdir)
 
 
@@ -33,17 +33,17 @@ def _plot(r, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    deg = np.degrees(r["phi_rad"] - r["phi_rad"][0])
+    deg = np.degrees(r.phi_rad - r.phi_rad[0])
     fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    ax[0].plot(deg, r["K_N_per_m"] / 1e9, "o-")
+    ax[0].plot(deg, r.K_N_per_m / 1e9, "o-")
     ax[0].set_ylabel("single-pair K [GN/m]")
     ax[0].grid(True)
-    ax[1].plot(deg, r["max_pressure_Pa"] / 1e9, "s-", label="FE max pressure")
-    ax[1].plot(deg, r["hertz_p0_Pa"] / 1e9, "--", label="Hertz p0 (nominal force)")
-    cut = r.get("ellipse_cut_fraction")
+    ax[1].plot(deg, r.max_pressure_Pa / 1e9, "s-", label="FE max pressure")
+    ax[1].plot(deg, r.hertz_p0_Pa / 1e9, "--", label="Hertz p0 (nominal force)")
+    cut = r.ellipse_cut_fraction
     if cut is not None and np.any(cut > EDGE_CONTACT_FRACTION):
         e = cut > EDGE_CONTACT_FRACTION
-        ax[1].plot(deg[e], r["max_pressure_Pa"][e] / 1e9, "x", color="C3", ms=8,
+        ax[1].plot(deg[e], r.max_pressure_Pa[e] / 1e9, "x", color="C3", ms=8,
                    label=f"edge contact (> {EDGE_CONTACT_FRACTION:.0%} of the Hertz ellipse off the tooth)")
     ax[1].set_ylabel("pressure [GPa]")
     ax[1].set_xlabel("pinion rotation from the first position [deg]")
@@ -61,27 +61,27 @@ def _write_vtu(r, outdir):
     from skfem import MeshTet2
     from geometry import tooth_pair
     from .calculix import c3d10_connectivity
-    if r.get("geometry") is None:
+    if r.geometry is None:
         return
-    pair = tooth_pair.from_record(r["gear_type"], r["geometry"])
+    pair = tooth_pair.from_record(r.gear_type, r.geometry)
     vdir = outdir / "vtu"
     vdir.mkdir(exist_ok=True)
     conn = []
-    for b in r["bodies"]:
+    for b in r.bodies:
         m = MeshTet2(b["doflocs"], b["t"])
         conn.append(c3d10_connectivity(m.doflocs, m.t, m.t2e, m.edges, m.nvertices))
-    for i, phi in enumerate(r["phi_rad"]):
+    for i, phi in enumerate(r.phi_rad):
         pts, cells, disp, vm, pres, body_id = [], [], [], [], [], []
         off = 0
-        for k, b in enumerate(r["bodies"]):
-            R, t = pair.transforms(phi, float(r["transmission_error_rad"][i]))[k]
+        for k, b in enumerate(r.bodies):
+            R, t = pair.transforms(phi, float(r.transmission_error_rad[i]))[k]
             n = b["doflocs"].shape[1]
             pts.append(b["doflocs"].T @ R.T + t)
             cells.append(conn[k] + off)
-            disp.append(r["fields"][k]["displacement_m"][i].astype(float) @ R.T)
-            vm.append(r["fields"][k]["von_mises_Pa"][i].astype(float))
+            disp.append(r.fields[k]["displacement_m"][i].astype(float) @ R.T)
+            vm.append(r.fields[k]["von_mises_Pa"][i].astype(float))
             p = np.zeros(n)
-            nodes, val = r["pressure_nodes"][i][k]
+            nodes, val = r.pressure_nodes[i][k]
             p[nodes] = val
             pres.append(p)
             body_id.append(np.full(b["t"].shape[1], k))

@@ -9,7 +9,7 @@ from runner.atomic import write_text
 
 def write(r, summary: dict, outdir) -> None:
     """Write the table and the figure if the run has references (an involute pair); else nothing."""
-    refs = r.get("references") or {}
+    refs = r.references
     if not refs:
         return
     lines = ["# FE single-pair stiffness against its independent references", ""]
@@ -47,8 +47,8 @@ def _figure(r, refs, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    phi = np.degrees(r["phi_rad"])
-    K = np.where(r["in_contact"], r["K_N_per_m"], np.nan)
+    phi = np.degrees(r.phi_rad)
+    K = np.where(r.in_contact, r.K_N_per_m, np.nan)
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     ax.plot(phi, K / 1e6, "o-", label="FE single pair")
     pe = refs.get("potential_energy")
@@ -58,7 +58,7 @@ def _figure(r, refs, path):
             ax.axvspan(np.degrees(lo), np.degrees(hi), alpha=0.08 if "double" in name else 0.0, color="C2")
     iso = refs.get("iso6336")
     if iso:
-        c = iso["c_prime_N_per_mm_um"] * 1e9 * iso["face_width_m"] * (iso["base_radius_pinion_m"] / np.nanmean(np.abs(r["lever_arm_m"]))) ** 2
+        c = iso["c_prime_N_per_mm_um"] * 1e9 * iso["face_width_m"] * (iso["base_radius_pinion_m"] / np.nanmean(np.abs(r.lever_arm_m))) ** 2
         ax.axhline(c / 1e6, ls="--", color="k", label="ISO 6336-1 c' b (maximum)")
     ax.set_xlabel("pinion angle [deg] (0: pitch point)")
     ax.set_ylabel("single-pair K [MN/m]")

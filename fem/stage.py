@@ -20,6 +20,7 @@ from runner.atomic import write_json
 from . import mesh_stiffness as MS
 from . import output, sizing
 from .position import PositionSolution
+from .results import MeshSizes, StiffnessResult
 from .setup import GRID_SPACING_FACTOR, N_SUB, candidate_radius, fe_positions, pair_of, path_and_spec, position_surfaces, reach
 
 
@@ -49,7 +50,7 @@ def fields_item(args: dict) -> dict:
     return MS.body_fields(args["body"], args["loads"], args["E"], args["nu"], solver=args.get("solver", "pardiso"))
 
 
-def compute(design, inputs, ctx):
+def compute(design, inputs, ctx) -> StiffnessResult:
     tca_r = inputs.get("tca")
     pair = pair_of(design, tca_r)
     phi_fe = fe_positions(design, pair, tca_r)
@@ -83,7 +84,7 @@ def compute(design, inputs, ctx):
     arr = lambda k, dt=float: np.array([getattr(r, k) for r in pos], dtype=dt)
     in_contact = arr("n_active", int) > 0
     K = np.where(in_contact, arr("K_N_per_m"), 0.0)
-    out = dict(
+    return StiffnessResult(
         phi_rad=np.asarray(phi_fe, float), K_N_per_m=K, delta_m=arr("delta_m"), F_N=arr("F_N"),
         rotation_rad=arr("rotation_rad"), contact_area_m2=arr("contact_area_m2"),
         max_pressure_Pa=arr("max_pressure_Pa"), iterations=arr("iterations", int), in_contact=in_contact,
@@ -92,7 +93,7 @@ def compute(design, inputs, ctx):
         lever_arm_m=arr("lever_arm_m"), torque_N_m=arr("torque_N_m"), n_active=arr("n_active", int),
         n_cells=arr("n_cells", int), contact_on_border=arr("contact_on_border", bool),
         contact_point_m=np.array([r.contact_point_m for r in pos]), solve_s=arr("solve_s"),
-        mesh=dict(h_contact_m=spec.h_contact, band_m=spec.band, h_max_m=spec.h_max, growth=spec.growth),
+        mesh=MeshSizes(h_contact_m=spec.h_contact, band_m=spec.band, h_max_m=spec.h_max, growth=spec.growth),
         bodies=[dict(which=bd["which"], doflocs=bd["doflocs"], t=bd["t"], quality=bd["quality"],
                      timing=bd["timing"], n_dofs=bd["n_dofs"]) for bd in bodies],
         pressure_nodes=[(r.pressure_nodes_pinion, r.pressure_nodes_gear) for r in pos],
@@ -102,7 +103,6 @@ def compute(design, inputs, ctx):
         references=_references(pair, phi_fe, design),
         ellipse_cut_fraction=np.asarray(tca_r.fe_ellipse_cut_fraction, float) if tca_r else None,
     )
-    return out
 
 
 def _references(pair, phi_fe, design):
@@ -115,14 +115,14 @@ def _references(pair, phi_fe, design):
 def _reference_summary(r) -> dict:
     """The FE against the references: c' (the maximum single-pair K) on ISO 6336's footing, and the
     potential-energy single-pair curve zone by zone."""
-    refs = r.get("references") or {}
+    refs = r.references
     out = {}
     iso = refs.get("iso6336")
     if iso:
         from analytic.fe_references import transverse_per_face_width
-        on = r["in_contact"]
-        i = int(np.argmax(np.where(on, r["K_N_per_m"], -np.inf)))
-        c = transverse_per_face_width(r["K_N_per_m"][i], abs(r["lever_arm_m"][i]), iso["base_radius_pinion_m"],
+        on = r.in_contact
+        i = int(np.argmax(np.where(on, r.K_N_per_m, -np.inf)))
+        c = transverse_per_face_width(r.K_N_per_m[i], abs(r.lever_arm_m[i]), iso["base_radius_pinion_m"],
                                       iso["face_width_m"])
         out.update(single_stiffness_c_prime_N_per_mm_um=c,
                    single_stiffness_c_prime_iso6336_N_per_mm_um=iso["c_prime_N_per_mm_um"],
@@ -131,7 +131,7 @@ def _reference_summary(r) -> dict:
     pe = refs.get("potential_energy")
     if pe:
         from analytic.references import zone_ratios
-        zones = zone_ratios(r["phi_rad"], np.where(r["in_contact"], r["K_N_per_m"], np.nan), pe["K_N_per_m"], pe["zones"])
+        zones = zone_ratios(r.phi_rad, np.where(r.in_contact, r.K_N_per_m, np.nan), pe["K_N_per_m"], pe["zones"])
         out.update(single_pair_fe_over_potential_energy=zones,
                    potential_energy_compliance_shares_pitch_point=pe["shares_at_pitch_point"],
                    potential_energy_bore_radius_m=list(pe["bore_radius_m"]))
@@ -142,26 +142,26 @@ def _reference_summary(r) -> dict:
 
 
 def summary(r) -> dict:
-    K = r["K_N_per_m"][r["in_contact"]]
-    b = r["bodies"]
+    K = r.K_N_per_m[r.in_contact]
+    b = r.bodies
     return dict(**_reference_summary(r),
-        positions=int(len(r["phi_rad"])), positions_in_contact=int(r["in_contact"].sum()),
+        positions=int(len(r.phi_rad)), positions_in_contact=int(r.in_contact.sum()),
         stiffness_mean_N_per_m=float(np.mean(K)) if K.size else float("nan"),
         stiffness_min_N_per_m=float(np.min(K)) if K.size else float("nan"),
         stiffness_max_N_per_m=float(np.max(K)) if K.size else float("nan"),
-        deflection_mean_m=float(np.nanmean(r["delta_m"])),
-        lever_arm_mean_m=float(np.nanmean(np.abs(r["lever_arm_m"]))), normal_force_mean_N=float(np.mean(r["F_N"][r["in_contact"]])) if K.size else 0.0,
-        max_pressure_Pa=float(np.max(r["max_pressure_Pa"])), contact_area_mean_m2=float(np.mean(r["contact_area_m2"])),
-        active_set_iterations_max=int(np.max(r["iterations"])),
-        contact_element_size_m=r["mesh"]["h_contact_m"], refined_band_m=r["mesh"]["band_m"],
+        deflection_mean_m=float(np.nanmean(r.delta_m)),
+        lever_arm_mean_m=float(np.nanmean(np.abs(r.lever_arm_m))), normal_force_mean_N=float(np.mean(r.F_N[r.in_contact])) if K.size else 0.0,
+        max_pressure_Pa=float(np.max(r.max_pressure_Pa)), contact_area_mean_m2=float(np.mean(r.contact_area_m2)),
+        active_set_iterations_max=int(np.max(r.iterations)),
+        contact_element_size_m=r.mesh.h_contact_m, refined_band_m=r.mesh.band_m,
         dofs_pinion=int(b[0]["n_dofs"]), dofs_gear=int(b[1]["n_dofs"]),
         min_sicn_pinion=b[0]["quality"]["min_sicn"], min_sicn_gear=b[1]["quality"]["min_sicn"],
         mesh_time_s=float(b[0]["timing"]["mesh_s"] + b[1]["timing"]["mesh_s"]),
         factorise_time_s=float(b[0]["timing"]["assemble_factorise_s"] + b[1]["timing"]["assemble_factorise_s"]),
         influence_time_s=float(b[0]["timing"]["influence_s"] + b[1]["timing"]["influence_s"]),
-        position_time_mean_s=float(np.mean(r["solve_s"])),
-        positions_edge_contact=(int(np.sum(r["ellipse_cut_fraction"] > EDGE_CONTACT_FRACTION))
-                                if r.get("ellipse_cut_fraction") is not None else None),
+        position_time_mean_s=float(np.mean(r.solve_s)),
+        positions_edge_contact=(int(np.sum(r.ellipse_cut_fraction > EDGE_CONTACT_FRACTION))
+                                if r.ellipse_cut_fraction is not None else None),
     )
 
 

@@ -82,9 +82,10 @@ def test_holes_in_the_fe_curve_are_refused(design_variant):
     phi = np.linspace(-1.0, 1.8, 8)
     K = np.full(8, 1e8)
     K[5] = 0.0
-    # the fields of the tca result the excitation reads
+    # the fields of the tca and stiffness results the excitation reads
     tca = SimpleNamespace(contact_ratio=4.0, lever_arm_m=np.full(3, 0.01), lever_arm_gear_m=np.full(3, 0.0456))
-    inputs = {"stiffness": {"phi_rad": phi, "K_N_per_m": K}, "tca": tca}
+    stiffness = SimpleNamespace(phi_rad=phi, K_N_per_m=K, references={})
+    inputs = {"stiffness": stiffness, "tca": tca}
     with pytest.raises(StageError, match=r"no load-carrying contact at pinion angles 57\.30 deg"):
         stage.compute(design, inputs, None)
     K[5] = 1e8
