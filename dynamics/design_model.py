@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from excitation.results import ExcitationResult
+
 from . import model as mdl
 from . import readings as R
 
@@ -23,17 +25,17 @@ STE_REPEATS = {"mesh": mdl.STE_MESH, "pinion-revolution": mdl.STE_PINION_REVOLUT
 SENSITIVITY_PARAMETERS = {"stiffness": "stiffness", "transmission_error": "ste", "backlash": "backlash"}
 
 
-def excitation_terms(excitation: dict, teeth_pinion: int, speed_pinion_rad_per_s: float) -> dict:
+def excitation_terms(excitation: ExcitationResult, teeth_pinion: int, speed_pinion_rad_per_s: float) -> dict:
     """GearPairModel keyword arguments for k(t), e(t) and b from the excitation stage's result.
 
     Parameters
     ----------
-    excitation : dict
-        ``excitation.stage.compute`` result: ``a`` (a_0..a_N), ``b`` (b_0..b_N with b_0 = 0), in N/m;
-        ``omega_mesh_rad_per_s``; ``ste_amplitude_m``, ``ste_omega_rad_per_s``, ``ste_phase_rad``,
-        ``ste_repeats``; ``delta_a``, ``delta_b`` (Fourier series of the loaded deformation in the
-        mesh phase, m; zeros when not included); ``ste_harmonics_cos_m``, ``ste_harmonics_sin_m``
-        (the design's extra mesh harmonics of e(t), orders 1.., m; optional); ``half_backlash_m``.
+    excitation : excitation.results.ExcitationResult
+        Read: ``a_N_per_m`` (a_0..a_N), ``b_N_per_m`` (b_0..b_N with b_0 = 0); ``omega_mesh_rad_per_s``;
+        ``ste_amplitude_m``, ``ste_phase_rad``, ``ste_repeats``; ``load_deformation_a_m``,
+        ``load_deformation_b_m`` (Fourier series of the loaded deformation in the mesh phase, m;
+        zeros when not included); ``ste_harmonics_cos_m``, ``ste_harmonics_sin_m`` (the design's
+        extra mesh harmonics of e(t), orders 1.., m); ``half_backlash_m``.
     teeth_pinion : int
     speed_pinion_rad_per_s : float
 
@@ -43,34 +45,34 @@ def excitation_terms(excitation: dict, teeth_pinion: int, speed_pinion_rad_per_s
     pinion_teeth, ste_amplitude_m, ste_phase_rad, ste_frequency, ste_harmonics_cos_m,
     ste_harmonics_sin_m, half_backlash_m.
     """
-    a = np.asarray(excitation["a"], dtype=float)
-    b = np.asarray(excitation["b"], dtype=float)
+    a = np.asarray(excitation.a_N_per_m, dtype=float)
+    b = np.asarray(excitation.b_N_per_m, dtype=float)
     if a.shape != b.shape:
-        raise ValueError(f"excitation 'a' and 'b' must both hold orders 0..N, got {a.size} and {b.size}")
+        raise ValueError(f"excitation 'a_N_per_m' and 'b_N_per_m' must both hold orders 0..N, got {a.size} and {b.size}")
     # b_0 multiplies sin(0) = 0: it has no effect, the model takes b_1..b_N
-    w_mesh = float(excitation["omega_mesh_rad_per_s"])
+    w_mesh = float(excitation.omega_mesh_rad_per_s)
     if not math.isclose(w_mesh, speed_pinion_rad_per_s * teeth_pinion, rel_tol=1e-9):
         raise ValueError(f"excitation mesh frequency {w_mesh} rad/s differs from z1 n1 = "
                          f"{speed_pinion_rad_per_s * teeth_pinion} rad/s")
-    repeats = excitation["ste_repeats"]
+    repeats = excitation.ste_repeats
     if repeats not in STE_REPEATS:
         raise ValueError(f"ste_repeats must be one of {tuple(STE_REPEATS)}, got {repeats!r}")
-    da = np.asarray(excitation.get("delta_a", np.zeros(1)), dtype=float)
-    db = np.asarray(excitation.get("delta_b", np.zeros(1)), dtype=float)
+    da = np.asarray(excitation.load_deformation_a_m, dtype=float)
+    db = np.asarray(excitation.load_deformation_b_m, dtype=float)
     if da.shape != db.shape:
-        raise ValueError(f"excitation 'delta_a' and 'delta_b' must have the same length, got {da.size}, {db.size}")
+        raise ValueError(f"excitation 'load_deformation_a_m' and 'load_deformation_b_m' must have the same length, got {da.size}, {db.size}")
     # e(t) = delta(t) + e_m(t) + the design's extra mesh harmonics; the mean of delta does not enter the motion
-    hc = _harmonic_sum(da[1:], excitation.get("ste_harmonics_cos_m", ()))
-    hs = _harmonic_sum(db[1:], excitation.get("ste_harmonics_sin_m", ()))
+    hc = _harmonic_sum(da[1:], excitation.ste_harmonics_cos_m)
+    hs = _harmonic_sum(db[1:], excitation.ste_harmonics_sin_m)
     has_harmonics = bool(np.any(hc != 0.0) or np.any(hs != 0.0))
     return dict(
         stiffness_cos_N_per_m=tuple(a), stiffness_sin_N_per_m=tuple(b[1:]),
         pinion_speed_rpm=speed_pinion_rad_per_s * 30.0 / math.pi, pinion_teeth=int(teeth_pinion),
-        ste_amplitude_m=float(excitation["ste_amplitude_m"]), ste_phase_rad=float(excitation["ste_phase_rad"]),
+        ste_amplitude_m=float(excitation.ste_amplitude_m), ste_phase_rad=float(excitation.ste_phase_rad),
         ste_frequency=STE_REPEATS[repeats],
         ste_harmonics_cos_m=tuple(hc) if has_harmonics else (),
         ste_harmonics_sin_m=tuple(hs) if has_harmonics else (),
-        half_backlash_m=float(excitation["half_backlash_m"]),
+        half_backlash_m=float(excitation.half_backlash_m),
     )
 
 
@@ -83,13 +85,14 @@ def _harmonic_sum(first, second) -> np.ndarray:
     return out
 
 
-def lever_arms(design, excitation: dict) -> tuple:
+def lever_arms(design, excitation: ExcitationResult | None) -> tuple:
     """(R1, R2) [m]: the lever arms the excitation's stiffness is defined with (see
-    ``excitation.stage.line_of_action``); the design's [dynamics] base radii for an excitation
-    result that does not carry them."""
-    dy = design.dynamics
-    return (float(excitation.get("lever_arm_pinion_m", dy.base_radius_pinion_m)),
-            float(excitation.get("lever_arm_gear_m", dy.base_radius_gear_m)))
+    ``excitation.stage.line_of_action``); the design's [dynamics] base radii without an excitation
+    result."""
+    if excitation is None:
+        dy = design.dynamics
+        return float(dy.base_radius_pinion_m), float(dy.base_radius_gear_m)
+    return float(excitation.lever_arm_pinion_m), float(excitation.lever_arm_gear_m)
 
 
 def _body(design, excitation) -> dict:
@@ -105,7 +108,7 @@ def _balanced_torque_gear(design, excitation) -> float:
     return design.load.torque_pinion_N_m * R2 / R1
 
 
-def physical_reading(design, excitation: dict) -> R.Reading:
+def physical_reading(design, excitation: ExcitationResult) -> R.Reading:
     """Reading (b): every choice from the design's [dynamics] table.
 
     T2 = T1 R2/R1 (F0 = T1/R1), damping as ``damping_model`` says, start ``initial_state``,
@@ -127,7 +130,7 @@ def physical_reading(design, excitation: dict) -> R.Reading:
                      f"steady-state RMS {dy.steady_state_start_s:g}..{dy.duration_s:g} s")
 
 
-def as_printed_reading(design, excitation: dict) -> R.Reading:
+def as_printed_reading(design, excitation: ExcitationResult) -> R.Reading:
     """Reading (a): the printed equations and values (c_m = 0.79 N s/m, T2 = T1 R2/R1, start from rest,
     F = k f(x) + c x') on the design's k(t), e(t), b; RMS windows and duration from the design."""
     dy = design.dynamics
@@ -142,7 +145,7 @@ def as_printed_reading(design, excitation: dict) -> R.Reading:
                      f"start from rest, steady-state RMS {dy.steady_state_start_s:g}..{dy.duration_s:g} s")
 
 
-def paper_reporting_reading(design, excitation: dict) -> R.Reading:
+def paper_reporting_reading(design, excitation: ExcitationResult) -> R.Reading:
     """Reading (c): the NOTES.md hypothesis that reproduces the paper's numbers, on the design's k, e, b.
 
     Reported force k(t) x(t); damping ratio ``readings.PAPER_REPORTING_DAMPING_RATIO``; mean load
@@ -167,7 +170,7 @@ BUILDERS = {R.AS_PRINTED: as_printed_reading, R.PHYSICAL: physical_reading,
             R.PAPER_REPORTING: paper_reporting_reading}
 
 
-def design_readings(design, excitation: dict) -> dict:
+def design_readings(design, excitation: ExcitationResult) -> dict:
     """{reading name: Reading} for the three readings, in the order as-printed, physical, paper-reporting."""
     return {name: BUILDERS[name](design, excitation) for name in R.READING_NAMES}
 
@@ -180,10 +183,10 @@ FORCE_MEANING = {
 }
 
 
-def step_limit_problems(design, mean_stiffness_N_per_m: float, excitation: dict | None = None) -> list:
+def step_limit_problems(design, mean_stiffness_N_per_m: float, excitation: ExcitationResult | None = None) -> list:
     """Problems (list of str) if [dynamics] time_step_s exceeds a tenth of the natural period."""
     dy = design.dynamics
-    R1, R2 = lever_arms(design, excitation or {})
+    R1, R2 = lever_arms(design, excitation)
     m_e = 1.0 / (R1 ** 2 / dy.inertia_pinion_kg_m2 + R2 ** 2 / dy.inertia_gear_kg_m2)
     if not mean_stiffness_N_per_m > 0:
         return [f"[excitation] mean mesh stiffness a_0 = {mean_stiffness_N_per_m:g} N/m must be > 0"]

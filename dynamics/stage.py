@@ -7,11 +7,13 @@ See docs/dynamics.md.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 
 import numpy as np
 
 from design.errors import DesignError
+from excitation.results import ExcitationResult
 from runner.atomic import write_json, write_text
 
 from . import design_model as dm
@@ -52,9 +54,9 @@ def preflight(design) -> None:
         raise DesignError(design.path, problems)
 
 
-def build_readings(design, excitation: dict) -> dict:
+def build_readings(design, excitation: ExcitationResult) -> dict:
     """The three readings for the design; a DesignError names the [dynamics] key if they are unusable."""
-    problems = dm.step_limit_problems(design, float(np.asarray(excitation["a"])[0]), excitation)
+    problems = dm.step_limit_problems(design, float(np.asarray(excitation.a_N_per_m)[0]), excitation)
     if problems:
         raise DesignError(design.path, problems)
     try:
@@ -66,7 +68,7 @@ def build_readings(design, excitation: dict) -> dict:
     return readings
 
 
-def source_comparison(design, excitation: dict, fe_physical: dict) -> list:
+def source_comparison(design, excitation: ExcitationResult, fe_physical: dict) -> list:
     """FE-derived k(t) against the paper's Table 2, both run in the physical reading.
 
     Returns one row per source: mean stiffness, peak-to-peak ripple, x_rms, F_rms (SI).
@@ -74,16 +76,17 @@ def source_comparison(design, excitation: dict, fe_physical: dict) -> list:
     from excitation.fourier import evaluate
     dy = design.dynamics
     # Table 2 belongs to the paper's lever arms R1 = 15.59 mm, R2 = 71.01 mm ([dynamics] base_radius_*)
-    table2 = dict(excitation, a=np.asarray(excitation["table2_a"]), b=np.asarray(excitation["table2_b"]),
-                  lever_arm_pinion_m=dy.base_radius_pinion_m, lever_arm_gear_m=dy.base_radius_gear_m)
+    table2 = dataclasses.replace(excitation, a_N_per_m=np.asarray(excitation.table2_a_N_per_m),
+                                 b_N_per_m=np.asarray(excitation.table2_b_N_per_m),
+                                 lever_arm_pinion_m=dy.base_radius_pinion_m, lever_arm_gear_m=dy.base_radius_gear_m)
     t2_physical = run_case(build_readings(design, table2)[R.PHYSICAL])
     rows = []
     for source, exc, out in (("fe", excitation, fe_physical), ("paper-table2", table2, t2_physical)):
-        k = evaluate(exc["a"], exc["b"], np.asarray(excitation["phase"]))
-        R1 = float(exc["lever_arm_pinion_m"])
-        rows.append(dict(source=source, stiffness_mean_N_per_m=float(np.asarray(exc["a"])[0]),
+        k = evaluate(exc.a_N_per_m, exc.b_N_per_m, np.asarray(excitation.phase_rad))
+        R1 = float(exc.lever_arm_pinion_m)
+        rows.append(dict(source=source, stiffness_mean_N_per_m=float(np.asarray(exc.a_N_per_m)[0]),
                          stiffness_ripple_N_per_m=float(k.max() - k.min()), lever_arm_pinion_m=R1,
-                         torsional_stiffness_mean_N_m_per_rad=float(np.asarray(exc["a"])[0]) * R1 ** 2,
+                         torsional_stiffness_mean_N_m_per_rad=float(np.asarray(exc.a_N_per_m)[0]) * R1 ** 2,
                          x_rms_m=out["x_rms_m"], F_rms_N=out["F_rms_N"], F_max_N=out["F_max_N"]))
     return rows
 
@@ -120,7 +123,7 @@ def compute(design, inputs, ctx):
         # the pinion's static rotation under T1 with the gear held: x0 / R1 = T1 / (k_mean R1^2)
         "static_pinion_rotation_rad": mdl.static_deflection_m(readings[R.PHYSICAL].model)
                                       / readings[R.PHYSICAL].model.radius_pinion_m,
-        "stiffness_mean_N_per_m": float(np.asarray(inputs["excitation"]["a"])[0]),
+        "stiffness_mean_N_per_m": float(np.asarray(inputs["excitation"].a_N_per_m)[0]),
     }
 
 

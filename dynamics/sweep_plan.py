@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from design.errors import DesignError
+from excitation.results import ExcitationResult
 
 from . import model as mdl
 from . import stage as dynamics_stage
@@ -105,7 +106,7 @@ def problems(sweep_section, model, numerics: SW.Numerics, total_steps: float | N
     return out
 
 
-def build(design, excitation: dict) -> SweepPlan:
+def build(design, excitation: ExcitationResult) -> SweepPlan:
     """The sweep's runs for a design; a DesignError names the [sweep] key when it is not sensible."""
     sw = design.sweep
     reading = dynamics_stage.build_readings(design, excitation)[sw.reading]

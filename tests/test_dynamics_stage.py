@@ -2,6 +2,7 @@
 paper's published numbers, the files written, and bad input rejected before any work."""
 import json
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -143,19 +144,21 @@ def test_load_deformation_enters_the_transmission_error(design_variant):
     w = mdl.mesh_angular_frequency_rad_s(m)
     t = np.linspace(0, 2 / 300, 50)
     phase = w * t
-    delta = ex["static_force_N"] / mdl.model_stiffness(m, t)          # the loaded deformation F0 / k(t)
+    delta = ex.static_force_N / mdl.model_stiffness(m, t)          # the loaded deformation F0 / k(t)
     e_m = 99e-6 * np.sin(phase)
     # the third-order fit of delta: within 5 % of delta's ripple
-    ripple = delta - np.mean(ex["load_deformation_m"])
+    ripple = delta - np.mean(ex.load_deformation_m)
     err = mdl.model_ste_m(m, t) - e_m - ripple
     assert np.max(np.abs(err)) < 0.05 * np.ptp(ripple)
     assert np.ptp(ripple) > 0.5e-6                                    # about 1.8 um of ripple: not negligible
 
 
 def test_excitation_terms_drop_b0_and_check_consistency():
-    ex = dict(a=np.array([1e9, 1e7]), b=np.array([0.0, 2e6]), omega_mesh_rad_per_s=9 * 200.0,
-              ste_amplitude_m=1e-6, ste_phase_rad=0.1, ste_repeats="pinion-revolution",
-              half_backlash_m=1e-4, delta_a=np.zeros(1), delta_b=np.zeros(1))
+    # the fields of an excitation result that excitation_terms reads
+    ex = SimpleNamespace(a_N_per_m=np.array([1e9, 1e7]), b_N_per_m=np.array([0.0, 2e6]), omega_mesh_rad_per_s=9 * 200.0,
+                         ste_amplitude_m=1e-6, ste_phase_rad=0.1, ste_repeats="pinion-revolution",
+                         half_backlash_m=1e-4, load_deformation_a_m=np.zeros(1), load_deformation_b_m=np.zeros(1),
+                         ste_harmonics_cos_m=np.zeros(0), ste_harmonics_sin_m=np.zeros(0))
     t = dm.excitation_terms(ex, 9, 200.0)
     assert t["stiffness_sin_N_per_m"] == (2e6,)
     assert t["ste_frequency"] == mdl.STE_PINION_REVOLUTION

@@ -91,10 +91,10 @@ def test_holes_in_the_fe_curve_are_refused(design_variant):
     K[5] = 1e8
     K[[0, -1]] = 0.0       # contact on a tooth edge at meshing-in and -out: the curve's ends, not holes
     out = stage.compute(design, inputs, None)
-    assert out["a"][0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
+    assert out.a_N_per_m[0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
     K[[1, -2]] = 0.0       # runs of zeros at the ends too
     out = stage.compute(design, inputs, None)
-    assert out["a"][0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
+    assert out.a_N_per_m[0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
     K[:] = 0.0
     with pytest.raises(StageError, match="no load-carrying contact"):
         stage.compute(design, inputs, None)
