@@ -95,7 +95,7 @@ def main(argv=None):
         res["r"] = sensitivity_stage.compute(design, {"excitation": excitation}, InlineContext())
 
     r = timed(study, args.repeats)
-    n_cases = sum(len(rows) for tab in res["r"]["tables"].values() for rows in tab.values())
+    n_cases = sum(len(rows) for tab in res["r"].tables.values() for rows in tab.values())
     r["cases"] = n_cases
     out["sensitivity_study_three_readings"] = r
     print(f"{'sensitivity study (3 readings, ' + str(n_cases) + ' cases)':<44} {r['median_s']:.3f} s "

@@ -15,6 +15,7 @@ from . import paper_values
 from . import sensitivity as S
 from . import stage as dynamics_stage
 from .response import run_case
+from .results import SensitivityResult
 
 LABEL = {"stiffness": "k(t)", "ste": "e(t)", "backlash": "b"}
 TITLE = {"stiffness": "time-varying mesh stiffness", "ste": "static transmission error", "backlash": "backlash"}
@@ -36,7 +37,7 @@ def cases(design, excitation):
     return readings, out
 
 
-def compute(design, inputs, ctx):
+def compute(design, inputs, ctx) -> SensitivityResult:
     readings, items = cases(design, inputs["excitation"])
     keys = [k for k, _ in items]
     results = ctx.map_items(run_case, [c for _, c in items], [f"{n}:{p}:{f:.6g}" for n, p, f in keys],
@@ -46,22 +47,22 @@ def compute(design, inputs, ctx):
         sel = [(k[1:], r) for k, r in zip(keys, results) if k[0] == name]
         tables[name] = S.assemble_tables([k for k, _ in sel], [r for _, r in sel])
         comparison[name] = S.compare_with_paper(tables[name])
-    return {
-        "reading_order": list(readings),
-        "descriptions": {n: r.description for n, r in readings.items()},
-        "parameters": [dm.SENSITIVITY_PARAMETERS[p] for p in design.sensitivity.parameters],
-        "factors": [float(f) for f in design.sensitivity.factors],
-        "tables": tables,
-        "comparison": comparison,
-        "force_meaning": {n: dm.FORCE_MEANING[r.settings.force_definition] for n, r in readings.items()},
-    }
+    return SensitivityResult(
+        reading_order=list(readings),
+        descriptions={n: r.description for n, r in readings.items()},
+        parameters=[dm.SENSITIVITY_PARAMETERS[p] for p in design.sensitivity.parameters],
+        factors=[float(f) for f in design.sensitivity.factors],
+        tables=tables,
+        comparison=comparison,
+        force_meaning={n: dm.FORCE_MEANING[r.settings.force_definition] for n, r in readings.items()},
+    )
 
 
 def _reading_summary(result, name):
-    s = {"description": result["descriptions"][name], "force_reported": result["force_meaning"][name]}
-    for p in result["parameters"]:
-        rows = result["tables"][name][p]
-        cmp = result["comparison"][name][p]
+    s = {"description": result.descriptions[name], "force_reported": result.force_meaning[name]}
+    for p in result.parameters:
+        rows = result.tables[name][p]
+        cmp = result.comparison[name][p]
         s[p] = {
             "factors": [r["factor"] for r in rows],
             "x_rms_m": [r["x_rms_m"] for r in rows],
@@ -77,8 +78,8 @@ def summary(result) -> dict:
     """summary.json: the physical reading's tables at the top level, the others nested by name."""
     s = dynamics_stage.nest_readings(result, _reading_summary)
     s["max_abs_relative_deviation_vs_paper"] = {
-        name: {p: result["comparison"][name][p]["max_abs_deviation"] for p in result["parameters"]}
-        for name in result["reading_order"]}
+        name: {p: result.comparison[name][p]["max_abs_deviation"] for p in result.parameters}
+        for name in result.reading_order}
     return s
 
 
@@ -92,7 +93,7 @@ def table_markdown(result, name, p) -> str:
     lines = [f"| {TITLE[p]} | x_rms (mm) | paper | x change rate (%) | paper | F_rms (1e5 N) | paper "
              "| F change rate (%) | paper | deviation x / F (%) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
-    for r in result["tables"][name][p]:
+    for r in result.tables[name][p]:
         pr = paper.get(round(r["factor"], 6))
         if pr is None:
             pc = ["-"] * 4
@@ -110,11 +111,11 @@ def tables_markdown(result) -> str:
     lines = ["# Sensitivity to mesh stiffness, transmission error and backlash (paper Section 5)", "",
              "Change rates are |value / value at 100 % - 1| x 100, as the paper prints them. The paper's F_rms "
              "has 3 significant figures, its e(t) x_rms 2.", ""]
-    for name in result["reading_order"]:
-        lines += [f"## Reading: {name}", "", result["descriptions"][name] + ".",
-                  f"Reported force: {result['force_meaning'][name]}.", ""]
-        for p in result["parameters"]:
-            cmp = result["comparison"][name][p]
+    for name in result.reading_order:
+        lines += [f"## Reading: {name}", "", result.descriptions[name] + ".",
+                  f"Reported force: {result.force_meaning[name]}.", ""]
+        for p in result.parameters:
+            cmp = result.comparison[name][p]
             lines += [table_markdown(result, name, p), "",
                       f"Largest |deviation| from the paper over x_rms and F_rms: {100 * cmp['max_abs_deviation']:.3f} %.",
                       ""]
@@ -127,9 +128,9 @@ def _write_csv(result, name, path):
         w.writerow(["reading", "parameter", "factor", "x_rms_m", "x_change_rate_percent", "F_rms_N",
                     "F_change_rate_percent", "paper_x_rms_m", "paper_x_change_rate_percent", "paper_F_rms_N",
                     "paper_F_change_rate_percent", "x_rms_deviation_relative", "F_rms_deviation_relative"])
-        for p in result["parameters"]:
+        for p in result.parameters:
             paper = _paper_rows(p)
-            for r in result["tables"][name][p]:
+            for r in result.tables[name][p]:
                 pr = paper.get(round(r["factor"], 6))
                 pc = ["", "", "", "", "", ""] if pr is None else [
                     f"{pr[1]:.6e}", f"{pr[2]:.6g}", f"{pr[3]:.6e}", f"{pr[4]:.6g}",
@@ -142,7 +143,7 @@ def write(result, outdir, design):
     from . import plots
     write_json(outdir / "summary.json", summary(result))
     write_text(outdir / "tables.md", tables_markdown(result))
-    for name in result["reading_order"]:
+    for name in result.reading_order:
         _write_csv(result, name, outdir / f"tables_{name}.csv")
-        plots.plot_sensitivity(result["tables"][name], outdir / f"sensitivity_{name}.png", paper=paper_values.SENSITIVITY,
-                               title=f"reading {name}: {result['force_meaning'][name]}")
+        plots.plot_sensitivity(result.tables[name], outdir / f"sensitivity_{name}.png", paper=paper_values.SENSITIVITY,
+                               title=f"reading {name}: {result.force_meaning[name]}")

@@ -21,6 +21,7 @@ from . import model as mdl
 from . import paper_values
 from . import readings as R
 from .response import run_case
+from .results import DynamicsResult, SourceComparison
 
 #: scalar headline keys copied into summary.json (SI, unit-suffixed)
 HEADLINE_KEYS = (
@@ -68,10 +69,11 @@ def build_readings(design, excitation: ExcitationResult) -> dict:
     return readings
 
 
-def source_comparison(design, excitation: ExcitationResult, fe_physical: dict) -> list:
+def source_comparison(design, excitation: ExcitationResult, fe_physical: dict) -> list[SourceComparison]:
     """FE-derived k(t) against the paper's Table 2, both run in the physical reading.
 
-    Returns one row per source: mean stiffness, peak-to-peak ripple, x_rms, F_rms (SI).
+    Returns one :class:`dynamics.results.SourceComparison` per source: mean stiffness,
+    peak-to-peak ripple, x_rms, F_rms (SI).
     """
     from excitation.fourier import evaluate
     dy = design.dynamics
@@ -84,10 +86,10 @@ def source_comparison(design, excitation: ExcitationResult, fe_physical: dict) -
     for source, exc, out in (("fe", excitation, fe_physical), ("paper-table2", table2, t2_physical)):
         k = evaluate(exc.a_N_per_m, exc.b_N_per_m, np.asarray(excitation.phase_rad))
         R1 = float(exc.lever_arm_pinion_m)
-        rows.append(dict(source=source, stiffness_mean_N_per_m=float(np.asarray(exc.a_N_per_m)[0]),
-                         stiffness_ripple_N_per_m=float(k.max() - k.min()), lever_arm_pinion_m=R1,
-                         torsional_stiffness_mean_N_m_per_rad=float(np.asarray(exc.a_N_per_m)[0]) * R1 ** 2,
-                         x_rms_m=out["x_rms_m"], F_rms_N=out["F_rms_N"], F_max_N=out["F_max_N"]))
+        rows.append(SourceComparison(source=source, stiffness_mean_N_per_m=float(np.asarray(exc.a_N_per_m)[0]),
+                                     stiffness_ripple_N_per_m=float(k.max() - k.min()), lever_arm_pinion_m=R1,
+                                     torsional_stiffness_mean_N_m_per_rad=float(np.asarray(exc.a_N_per_m)[0]) * R1 ** 2,
+                                     x_rms_m=out["x_rms_m"], F_rms_N=out["F_rms_N"], F_max_N=out["F_max_N"]))
     return rows
 
 
@@ -98,42 +100,43 @@ def source_comparison_markdown(rows) -> str:
              "| stiffness source | R1 (mm) | mean k (N/m) | k R1^2 (N m/rad) | ripple p-p (N/m) | x_rms (mm) | F_rms (N) | F_max (N) |",
              "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['source']} | {r['lever_arm_pinion_m'] * 1e3:.3f} | {r['stiffness_mean_N_per_m']:.4e} "
-                     f"| {r['torsional_stiffness_mean_N_m_per_rad']:.4e} | {r['stiffness_ripple_N_per_m']:.4e} "
-                     f"| {r['x_rms_m'] * 1e3:.5f} | {r['F_rms_N']:.5g} | {r['F_max_N']:.5g} |")
+        lines.append(f"| {r.source} | {r.lever_arm_pinion_m * 1e3:.3f} | {r.stiffness_mean_N_per_m:.4e} "
+                     f"| {r.torsional_stiffness_mean_N_m_per_rad:.4e} | {r.stiffness_ripple_N_per_m:.4e} "
+                     f"| {r.x_rms_m * 1e3:.5f} | {r.F_rms_N:.5g} | {r.F_max_N:.5g} |")
     return "\n".join(lines) + "\n"
 
 
-def compute(design, inputs, ctx):
+def compute(design, inputs, ctx) -> DynamicsResult:
     readings = build_readings(design, inputs["excitation"])
     names = list(readings)
     outs = ctx.map_items(run_reading, [readings[n] for n in names], names, desc="readings")
     comparison = None
     if design.excitation.stiffness_source == "fe":
         comparison = source_comparison(design, inputs["excitation"], outs[names.index(R.PHYSICAL)])
-    return {
-        "source_comparison": comparison,
-        "reading_order": names,
-        "readings": dict(zip(names, outs)),
-        "descriptions": {n: readings[n].description for n in names},
-        "force_meaning": {n: dm.FORCE_MEANING[readings[n].settings.force_definition] for n in names},
-        "half_backlash_m": {n: readings[n].model.half_backlash_m for n in names},
-        "paper": dict(paper_values.HEADLINE),
-        "lever_arms_m": dm.lever_arms(design, inputs["excitation"]),
+    R1, R2 = dm.lever_arms(design, inputs["excitation"])
+    return DynamicsResult(
+        source_comparison=comparison,
+        reading_order=names,
+        readings=dict(zip(names, outs)),
+        descriptions={n: readings[n].description for n in names},
+        force_meaning={n: dm.FORCE_MEANING[readings[n].settings.force_definition] for n in names},
+        half_backlash_m={n: readings[n].model.half_backlash_m for n in names},
+        paper_x_rms_m=paper_values.HEADLINE["x_rms_m"], paper_F_rms_N=paper_values.HEADLINE["F_rms_N"],
+        lever_arm_pinion_m=R1, lever_arm_gear_m=R2,
         # the pinion's static rotation under T1 with the gear held: x0 / R1 = T1 / (k_mean R1^2)
-        "static_pinion_rotation_rad": mdl.static_deflection_m(readings[R.PHYSICAL].model)
-                                      / readings[R.PHYSICAL].model.radius_pinion_m,
-        "stiffness_mean_N_per_m": float(np.asarray(inputs["excitation"].a_N_per_m)[0]),
-    }
+        static_pinion_rotation_rad=mdl.static_deflection_m(readings[R.PHYSICAL].model)
+        / readings[R.PHYSICAL].model.radius_pinion_m,
+        stiffness_mean_N_per_m=float(np.asarray(inputs["excitation"].a_N_per_m)[0]),
+    )
 
 
 def _headline(result, name):
-    out = result["readings"][name]
+    out = result.readings[name]
     h = {k: out[k] for k in HEADLINE_KEYS if k in out}
-    h["force_reported"] = result["force_meaning"][name]
-    h["description"] = result["descriptions"][name]
-    h["x_rms_vs_paper_relative"] = out["x_rms_m"] / result["paper"]["x_rms_m"] - 1.0
-    h["F_rms_vs_paper_relative"] = out["F_rms_N"] / result["paper"]["F_rms_N"] - 1.0
+    h["force_reported"] = result.force_meaning[name]
+    h["description"] = result.descriptions[name]
+    h["x_rms_vs_paper_relative"] = out["x_rms_m"] / result.paper_x_rms_m - 1.0
+    h["F_rms_vs_paper_relative"] = out["F_rms_N"] / result.paper_F_rms_N - 1.0
     return h
 
 
@@ -142,28 +145,27 @@ def nest_readings(result, per_reading) -> dict:
     readings nested under their names, and the list of readings (the summary.json layout of
     the dynamics and sensitivity stages)."""
     s = per_reading(result, R.PHYSICAL)
-    for name in result["reading_order"]:
+    for name in result.reading_order:
         if name != R.PHYSICAL:
             s[name] = per_reading(result, name)
-    s["readings"] = list(result["reading_order"])
+    s["readings"] = list(result.reading_order)
     return s
 
 
 def summary(result) -> dict:
     """summary.json: the physical reading at the top level, the other readings nested by name."""
     s = nest_readings(result, _headline)
-    s["paper_reported"] = {"x_rms_m": result["paper"]["x_rms_m"], "F_rms_N": result["paper"]["F_rms_N"]}
-    if "lever_arms_m" in result:
-        R1, R2 = result["lever_arms_m"]
-        s.update(lever_arm_pinion_m=R1, lever_arm_gear_m=R2,
-                 torsional_stiffness_mean_N_m_per_rad=result["stiffness_mean_N_per_m"] * R1 ** 2,
-                 static_pinion_rotation_rad=result["static_pinion_rotation_rad"])
+    s["paper_reported"] = {"x_rms_m": result.paper_x_rms_m, "F_rms_N": result.paper_F_rms_N}
+    R1, R2 = result.lever_arm_pinion_m, result.lever_arm_gear_m
+    s.update(lever_arm_pinion_m=R1, lever_arm_gear_m=R2,
+             torsional_stiffness_mean_N_m_per_rad=result.stiffness_mean_N_per_m * R1 ** 2,
+             static_pinion_rotation_rad=result.static_pinion_rotation_rad)
     return s
 
 
 def comparison_markdown(result) -> str:
     """paper_comparison.md: each reading's headline numbers against the paper's Section 4.3."""
-    px, pF = result["paper"]["x_rms_m"], result["paper"]["F_rms_N"]
+    px, pF = result.paper_x_rms_m, result.paper_F_rms_N
     lines = [
         "# Dynamic response: the three readings against the paper",
         "",
@@ -174,23 +176,23 @@ def comparison_markdown(result) -> str:
         "| RMS window (s) | reported force |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for name in result["reading_order"]:
-        o = result["readings"][name]
+    for name in result.reading_order:
+        o = result.readings[name]
         lines.append(
             f"| {name} | {o['x_rms_m'] * 1e3:.5f} | {100 * (o['x_rms_m'] / px - 1):+.2f} % | {o['F_rms_N']:.4e} "
             f"| {100 * (o['F_rms_N'] / pF - 1):+.2f} % | {o['F_max_N']:.4e} | {100 * o['contact_loss_fraction']:.1f} % "
             f"| {o['impacts_per_mesh_period']:.3g} | {o['rms_window_t_start_s']:g}..{o['rms_window_t_end_s']:g} "
-            f"| {result['force_meaning'][name]} |")
+            f"| {result.force_meaning[name]} |")
     lines += ["", "Start-up included (0 .. end of run):", "",
               "| reading | x_rms (mm) | F_rms (N) | F_max (N) | contact loss |", "|---|---|---|---|---|"]
-    for name in result["reading_order"]:
-        o = result["readings"][name]
+    for name in result.reading_order:
+        o = result.readings[name]
         lines.append(f"| {name} | {o['x_rms_startup_inclusive_m'] * 1e3:.5f} | {o['F_rms_startup_inclusive_N']:.4e} "
                      f"| {o['F_max_startup_inclusive_N']:.4e} | {100 * o['contact_loss_fraction_startup_inclusive']:.1f} % |")
     lines += ["", "Readings:", ""]
-    for name in result["reading_order"]:
-        o = result["readings"][name]
-        lines.append(f"- **{name}**: {result['descriptions'][name]}. Damping ratio {o['damping_ratio']:.3g} "
+    for name in result.reading_order:
+        o = result.readings[name]
+        lines.append(f"- **{name}**: {result.descriptions[name]}. Damping ratio {o['damping_ratio']:.3g} "
                      f"(c = {o['damping_N_s_per_m']:.4g} N s/m), static load {o['static_load_N']:.5g} N, "
                      f"static deflection {o['static_deflection_m'] * 1e6:.4g} um.")
     lines += [
@@ -221,7 +223,7 @@ def _write_history(out, path_stem):
 
 def _figures(result, name, outdir):
     from . import plots
-    o = result["readings"][name]
+    o = result.readings[name]
     h, p = o["history"], o["poincare"]
     t, x, v, F = h["t_s"], h["x_m"], h["v_m_per_s"], h["F_N"]
     T_mesh = 1.0 / o["mesh_frequency_Hz"]
@@ -229,7 +231,7 @@ def _figures(result, name, outdir):
     zoom = (w1 - min(10 * T_mesh, 0.5 * (w1 - w0)), w1)   # last 10 mesh periods, at most half the window
     startup_end = w0 if w0 > 0 else None
     flabel = "k x" if o["force_definition"] == mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT else "F"
-    b = result["half_backlash_m"][name]
+    b = result.half_backlash_m[name]
     sel = (t >= w0) & (t <= w1)
     psel = (p["t_s"] >= w0) & (p["t_s"] <= w1)
     plots.plot_time_history(t, x, F, outdir / f"{name}_time_history.png", steady_window_s=zoom,
@@ -247,8 +249,8 @@ def _figures(result, name, outdir):
 def write(result, outdir, design):
     write_json(outdir / "summary.json", summary(result))
     write_text(outdir / "paper_comparison.md", comparison_markdown(result))
-    if result.get("source_comparison"):
-        write_text(outdir / "source_comparison.md", source_comparison_markdown(result["source_comparison"]))
-    for name in result["reading_order"]:
-        _write_history(result["readings"][name], outdir / f"history_{name}")
+    if result.source_comparison:
+        write_text(outdir / "source_comparison.md", source_comparison_markdown(result.source_comparison))
+    for name in result.reading_order:
+        _write_history(result.readings[name], outdir / f"history_{name}")
         _figures(result, name, outdir)

@@ -6,6 +6,7 @@ folder. Nothing is recomputed here, so every number in the report is one the run
 """
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import platform
 import subprocess
@@ -14,6 +15,7 @@ from pathlib import Path
 from runner.atomic import write_json, write_text
 from runner.cache import library_versions
 
+from .results import ReportResult
 from .units import fmt, split_unit
 
 LIBRARIES = ("numpy", "scipy", "gmsh", "scikit-fem", "trimesh", "meshio", "numba", "pypardiso",
@@ -63,10 +65,10 @@ def _display_path(path) -> str:
         return str(path)
 
 
-def compute(design, inputs, ctx):
+def compute(design, inputs, ctx) -> ReportResult:
     """Collect the headline numbers of every upstream stage (no physics here)."""
     versions = dict(library_versions(LIBRARIES), python=platform.python_version())
-    return dict(
+    return ReportResult(
         stages=list(inputs),
         summaries={name: ctx.summaries.get(name) for name in inputs},
         design_hash=design.digest(), versions=versions,
@@ -147,7 +149,11 @@ def _design_line(result) -> str:
 
 
 def render(result, root: Path, design_text: str, date: str) -> str:
-    """The whole report as markdown; ``root`` is results/<design>/."""
+    """The whole report as markdown; ``root`` is results/<design>/.
+
+    ``result``: the fields of the :class:`report.results.ReportResult` and those of
+    :func:`design_identity`, in one mapping.
+    """
     v = result["versions"]
     out = [f"# Gear-pair report: {result['design_name']}", "",
            result["design_description"], "",
@@ -172,7 +178,7 @@ def render(result, root: Path, design_text: str, date: str) -> str:
 
 
 def summary(result):
-    return {"stages_reported": ", ".join(result["stages"]), "design_hash": result["design_hash"]}
+    return {"stages_reported": ", ".join(result.stages), "design_hash": result.design_hash}
 
 
 def write(result, outdir, design):
@@ -180,6 +186,6 @@ def write(result, outdir, design):
     outdir = Path(outdir)
     root = outdir.parent
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    text = render(dict(result, **design_identity(design)), root, effective_design_text(design), date)
+    text = render(dict(dataclasses.asdict(result), **design_identity(design)), root, effective_design_text(design), date)
     write_text(root / "report.md", text)
     write_json(outdir / "summary.json", summary(result))

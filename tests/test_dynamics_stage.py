@@ -72,10 +72,10 @@ def test_design_readings_match_the_paper_readings(paper_design, excitation):
 
 
 def test_dynamics_stage_reproduces_paper_headline_and_writes_outputs(paper_design, dynamics_result, tmp_path):
-    c = dynamics_result["readings"][R.PAPER_REPORTING]
+    c = dynamics_result.readings[R.PAPER_REPORTING]
     assert c["x_rms_m"] == pytest.approx(P.HEADLINE["x_rms_m"], rel=5e-3)
     assert c["F_rms_N"] == pytest.approx(P.HEADLINE["F_rms_N"], rel=5e-3)
-    b = dynamics_result["readings"][R.PHYSICAL]
+    b = dynamics_result.readings[R.PHYSICAL]
     # physical steady state: in contact all the time, mean force = static load T1/R1
     assert b["contact_loss_fraction"] == 0.0
     assert b["F_mean_N"] == pytest.approx(100.0 / 15.59e-3, rel=2e-3)
@@ -94,7 +94,7 @@ def test_dynamics_stage_reproduces_paper_headline_and_writes_outputs(paper_desig
         for suffix in ("time_history", "phase_portrait", "spectrum_x", "spectrum_F", "poincare"):
             assert (tmp_path / f"{name}_{suffix}.png").stat().st_size > 1000
         h = np.load(tmp_path / f"history_{name}.npz")
-        assert h["t_s"].size == dynamics_result["readings"][name]["history"]["t_s"].size
+        assert h["t_s"].size == dynamics_result.readings[name]["history"]["t_s"].size
         assert (tmp_path / f"history_{name}.csv").stat().st_size > 1000
     md = (tmp_path / "paper_comparison.md").read_text()
     assert all(name in md for name in R.READING_NAMES)
@@ -102,12 +102,12 @@ def test_dynamics_stage_reproduces_paper_headline_and_writes_outputs(paper_desig
 
 def test_sensitivity_stage_reproduces_paper_tables(paper_design, excitation, tmp_path):
     result = sensitivity_stage.compute(paper_design, {"excitation": excitation}, InlineContext())
-    cmp = result["comparison"][R.PAPER_REPORTING]
+    cmp = result.comparison[R.PAPER_REPORTING]
     for p in ("stiffness", "ste", "backlash"):
         assert len(cmp[p]["rows"]) == 5
         assert cmp[p]["max_abs_deviation"] < 0.01, p
     # the backlash table of the physical reading: x_rms - b is the same at every b (F ~ F0)
-    rows = result["tables"][R.PHYSICAL]["backlash"]
+    rows = result.tables[R.PHYSICAL]["backlash"]
     offsets = [r["x_rms_m"] - r["factor"] * 0.12e-3 for r in rows]
     assert max(offsets) - min(offsets) < 0.02e-6
     sensitivity_stage.write(result, tmp_path, paper_design)

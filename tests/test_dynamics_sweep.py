@@ -75,7 +75,7 @@ def test_sweep_from_equilibrium_equals_the_dynamics_stage(tmp_path):
     speeds = [2000.0, 12000.0]
     design = _sweep_variant(tmp_path, "sw", speeds, {("sweep", "directions"): '["equilibrium"]'})
     result = sweep_stage.compute(design, {"excitation": excitation_stage.compute(design, {}, None)}, InlineContext())
-    for n, row in zip(speeds, result["rows"]["equilibrium"]):
+    for n, row in zip(speeds, result.rows["equilibrium"]):
         T = 60.0 / (n * 9)
         t_end = round(70 * T / 1e-6) * 1e-6
         single = write_variant(tmp_path, {("load", "speed_pinion_rpm"): repr(n), ("dynamics", "duration_s"): repr(t_end),
@@ -83,13 +83,13 @@ def test_sweep_from_equilibrium_equals_the_dynamics_stage(tmp_path):
                                name=f"single{int(n)}", text=HX1)
         d1 = load_design(single)
         out = dynamics_stage.compute(d1, {"excitation": excitation_stage.compute(d1, {}, None)},
-                                     InlineContext())["readings"][R.PHYSICAL]
+                                     InlineContext()).readings[R.PHYSICAL]
         for key, ref in (("x_rms_m", "x_rms_m"), ("F_rms_N", "F_rms_N"), ("F_max_N", "F_max_N"),
                          ("x_mean_m", "x_mean_m"), ("dynamic_factor", "dynamic_factor"),
                          ("contact_loss_fraction", "contact_loss_fraction"),
                          ("backside_fraction", "back_side_contact_fraction")):
             assert row[key] == pytest.approx(out[ref], rel=1e-9, abs=1e-300), (n, key)
-    assert result["rows"]["equilibrium"][1]["backside_fraction"] > 0.1      # the rattling case
+    assert result.rows["equilibrium"][1]["backside_fraction"] > 0.1      # the rattling case
 
 
 def test_sweep_stage_outputs_cache_reuse_and_hysteresis(tmp_path):
@@ -110,12 +110,12 @@ def test_sweep_stage_outputs_cache_reuse_and_hysteresis(tmp_path):
     # cached: 11 equilibrium runs and the up chain's 11-run prefix; the new top speed is shared by down and equilibrium
     assert ctx2.items_cached == 2 * 11 + 1 and ctx2.items_computed == 3 * 16 - 23
     for d in ("up", "equilibrium"):
-        for a, b in zip(first["rows"][d], second["rows"][d][:11]):
+        for a, b in zip(first.rows[d], second.rows[d][:11]):
             assert a == b
-    up = [r["x_fluctuation_rms_m"] for r in second["rows"]["up"]]
-    down = [r["x_fluctuation_rms_m"] for r in second["rows"]["down"]]
+    up = [r["x_fluctuation_rms_m"] for r in second.rows["up"]]
+    down = [r["x_fluctuation_rms_m"] for r in second.rows["down"]]
     assert max(abs(u / d - 1) for u, d in zip(up, down)) > 0.5              # hysteresis
-    assert second["jumps"]["up"] and second["jumps"]["down"]
+    assert second.jumps["up"] and second.jumps["down"]
     out = tmp_path / "out"
     out.mkdir()
     sweep_stage.write(first, out, design)
