@@ -23,7 +23,9 @@ HEADLINE = {
     "tca.ellipse_cut_fraction_max": 1e-9,
     "stiffness.positions_in_contact": 0.0,
     "stiffness.stiffness_mean_N_per_m": 1e-4,
-    "stiffness.stiffness_min_N_per_m": 1e-4,
+    # the minimum sits at an end of the window, where the tooth edge cuts the contact ellipse: on
+    # another machine (2026-12-18, same pinned packages, unchanged code) it moved 1.2e-4, the mean 1.6e-6
+    "stiffness.stiffness_min_N_per_m": 1e-3,
     "stiffness.stiffness_max_N_per_m": 1e-4,
     "excitation.stiffness_mean_N_per_m": 1e-4,
     "excitation.torsional_stiffness_mean_N_m_per_rad": 1e-4,

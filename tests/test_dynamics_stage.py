@@ -2,6 +2,7 @@
 paper's published numbers, the files written, and bad input rejected before any work."""
 import json
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -71,10 +72,10 @@ def test_design_readings_match_the_paper_readings(paper_design, excitation):
 
 
 def test_dynamics_stage_reproduces_paper_headline_and_writes_outputs(paper_design, dynamics_result, tmp_path):
-    c = dynamics_result["readings"][R.PAPER_REPORTING]
+    c = dynamics_result.readings[R.PAPER_REPORTING]
     assert c["x_rms_m"] == pytest.approx(P.HEADLINE["x_rms_m"], rel=5e-3)
     assert c["F_rms_N"] == pytest.approx(P.HEADLINE["F_rms_N"], rel=5e-3)
-    b = dynamics_result["readings"][R.PHYSICAL]
+    b = dynamics_result.readings[R.PHYSICAL]
     # physical steady state: in contact all the time, mean force = static load T1/R1
     assert b["contact_loss_fraction"] == 0.0
     assert b["F_mean_N"] == pytest.approx(100.0 / 15.59e-3, rel=2e-3)
@@ -93,7 +94,7 @@ def test_dynamics_stage_reproduces_paper_headline_and_writes_outputs(paper_desig
         for suffix in ("time_history", "phase_portrait", "spectrum_x", "spectrum_F", "poincare"):
             assert (tmp_path / f"{name}_{suffix}.png").stat().st_size > 1000
         h = np.load(tmp_path / f"history_{name}.npz")
-        assert h["t_s"].size == dynamics_result["readings"][name]["history"]["t_s"].size
+        assert h["t_s"].size == dynamics_result.readings[name]["history"]["t_s"].size
         assert (tmp_path / f"history_{name}.csv").stat().st_size > 1000
     md = (tmp_path / "paper_comparison.md").read_text()
     assert all(name in md for name in R.READING_NAMES)
@@ -101,12 +102,12 @@ def test_dynamics_stage_reproduces_paper_headline_and_writes_outputs(paper_desig
 
 def test_sensitivity_stage_reproduces_paper_tables(paper_design, excitation, tmp_path):
     result = sensitivity_stage.compute(paper_design, {"excitation": excitation}, InlineContext())
-    cmp = result["comparison"][R.PAPER_REPORTING]
+    cmp = result.comparison[R.PAPER_REPORTING]
     for p in ("stiffness", "ste", "backlash"):
         assert len(cmp[p]["rows"]) == 5
         assert cmp[p]["max_abs_deviation"] < 0.01, p
     # the backlash table of the physical reading: x_rms - b is the same at every b (F ~ F0)
-    rows = result["tables"][R.PHYSICAL]["backlash"]
+    rows = result.tables[R.PHYSICAL]["backlash"]
     offsets = [r["x_rms_m"] - r["factor"] * 0.12e-3 for r in rows]
     assert max(offsets) - min(offsets) < 0.02e-6
     sensitivity_stage.write(result, tmp_path, paper_design)
@@ -143,19 +144,21 @@ def test_load_deformation_enters_the_transmission_error(design_variant):
     w = mdl.mesh_angular_frequency_rad_s(m)
     t = np.linspace(0, 2 / 300, 50)
     phase = w * t
-    delta = ex["static_force_N"] / mdl.model_stiffness(m, t)          # the loaded deformation F0 / k(t)
+    delta = ex.static_force_N / mdl.model_stiffness(m, t)          # the loaded deformation F0 / k(t)
     e_m = 99e-6 * np.sin(phase)
     # the third-order fit of delta: within 5 % of delta's ripple
-    ripple = delta - np.mean(ex["load_deformation_m"])
+    ripple = delta - np.mean(ex.load_deformation_m)
     err = mdl.model_ste_m(m, t) - e_m - ripple
     assert np.max(np.abs(err)) < 0.05 * np.ptp(ripple)
     assert np.ptp(ripple) > 0.5e-6                                    # about 1.8 um of ripple: not negligible
 
 
 def test_excitation_terms_drop_b0_and_check_consistency():
-    ex = dict(a=np.array([1e9, 1e7]), b=np.array([0.0, 2e6]), omega_mesh_rad_per_s=9 * 200.0,
-              ste_amplitude_m=1e-6, ste_phase_rad=0.1, ste_repeats="pinion-revolution",
-              half_backlash_m=1e-4, delta_a=np.zeros(1), delta_b=np.zeros(1))
+    # the fields of an excitation result that excitation_terms reads
+    ex = SimpleNamespace(a_N_per_m=np.array([1e9, 1e7]), b_N_per_m=np.array([0.0, 2e6]), omega_mesh_rad_per_s=9 * 200.0,
+                         ste_amplitude_m=1e-6, ste_phase_rad=0.1, ste_repeats="pinion-revolution",
+                         half_backlash_m=1e-4, load_deformation_a_m=np.zeros(1), load_deformation_b_m=np.zeros(1),
+                         ste_harmonics_cos_m=np.zeros(0), ste_harmonics_sin_m=np.zeros(0))
     t = dm.excitation_terms(ex, 9, 200.0)
     assert t["stiffness_sin_N_per_m"] == (2e6,)
     assert t["ste_frequency"] == mdl.STE_PINION_REVOLUTION

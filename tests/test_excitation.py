@@ -1,6 +1,7 @@
 """Excitation pieces against hand values: superposition of parallel springs, Fourier series,
 transmission error, backlash, and the excitation stage's refusal of holes in the FE curve."""
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -81,16 +82,19 @@ def test_holes_in_the_fe_curve_are_refused(design_variant):
     phi = np.linspace(-1.0, 1.8, 8)
     K = np.full(8, 1e8)
     K[5] = 0.0
-    inputs = {"stiffness": {"phi_rad": phi, "K_N_per_m": K}, "tca": {"contact_ratio": 4.0, "lever_arm_m": np.full(3, 0.01), "lever_arm_gear_m": np.full(3, 0.0456)}}
+    # the fields of the tca and stiffness results the excitation reads
+    tca = SimpleNamespace(contact_ratio=4.0, lever_arm_m=np.full(3, 0.01), lever_arm_gear_m=np.full(3, 0.0456))
+    stiffness = SimpleNamespace(phi_rad=phi, K_N_per_m=K, references={})
+    inputs = {"stiffness": stiffness, "tca": tca}
     with pytest.raises(StageError, match=r"no load-carrying contact at pinion angles 57\.30 deg"):
         stage.compute(design, inputs, None)
     K[5] = 1e8
     K[[0, -1]] = 0.0       # contact on a tooth edge at meshing-in and -out: the curve's ends, not holes
     out = stage.compute(design, inputs, None)
-    assert out["a"][0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
+    assert out.a_N_per_m[0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
     K[[1, -2]] = 0.0       # runs of zeros at the ends too
     out = stage.compute(design, inputs, None)
-    assert out["a"][0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
+    assert out.a_N_per_m[0] == pytest.approx(np.trapezoid(K, phi) / PITCH, rel=0.01)
     K[:] = 0.0
     with pytest.raises(StageError, match="no load-carrying contact"):
         stage.compute(design, inputs, None)
