@@ -81,7 +81,7 @@ def test_static_equilibrium_with_backlash():
     assert out2["windows"][0]["x_max_m"] - out2["windows"][0]["x_min_m"] < 1e-18
 
 
-def _solve_ivp_reference(model, x0, v0, t_grid, rtol=1e-11):
+def _solve_ivp_reference(model, x0, v0, t_grid, rtol=1e-13):
     """DOP853 with terminal events at x = +-b, restarted after each crossing."""
     b = model.half_backlash_m
     t_end = t_grid[-1]
