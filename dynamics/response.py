@@ -1,8 +1,9 @@
-"""Run one case and report headline numbers (SI, unit-named keys)."""
+"""Run one case and report its headline numbers (:class:`dynamics.case_response.CaseResponse`, SI)."""
 from __future__ import annotations
 
 from . import model as mdl
 from . import rk4
+from .case_response import CaseResponse
 from .readings import Reading
 
 
@@ -27,13 +28,13 @@ def run_case(params, settings=None, history=False, poincare=False):
     settings : dynamics.model.SimulationSettings, optional
         Overrides the reading's settings (required with a bare model).
     history : bool
-        Include the decimated histories (dict of arrays) under ``"history"``.
+        Include the decimated histories (dict of arrays) as ``history``.
     poincare : bool
-        Include the once-per-mesh-period Poincare section under ``"poincare"``.
+        Include the once-per-mesh-period Poincare section as ``poincare``.
 
     Returns
     -------
-    dict
+    dynamics.case_response.CaseResponse
         Headline window (``settings.rms_window_s``, default the second half of the run):
         x_rms_m, F_rms_N, F_max_N, F_mean_N, x_mean_m, dynamic_factor (F_max / F_static),
         contact_loss_fraction, back_side_contact_fraction, impacts_per_mesh_period,
@@ -55,48 +56,44 @@ def run_case(params, settings=None, history=False, poincare=False):
     sim = rk4.simulate(model, settings, windows=windows, poincare=poincare)
     w_head, w_all, w_steady = sim["windows"]
     F_static = mdl.mean_load_N(model)
-    out = {
-        "reading": name,
-        "force_definition": settings.force_definition,
-        "start": settings.start,
-        "x_rms_m": w_head["x_rms_m"],
-        "F_rms_N": w_head["F_rms_N"],
-        "F_max_N": float(w_head["F_max_N"]),
-        "F_mean_N": float(w_head["F_mean_N"]),
-        "x_mean_m": float(w_head["x_mean_m"]),
-        "x_max_m": float(w_head["x_max_m"]),
-        "x_min_m": float(w_head["x_min_m"]),
-        "elastic_force_rms_N": w_head["elastic_force_rms_N"],
-        "dynamic_factor": float(w_head["F_max_N"]) / F_static if F_static != 0 else float("nan"),
-        "contact_loss_fraction": float(w_head["contact_loss_fraction"]),
-        "back_side_contact_fraction": float(w_head["back_side_contact_fraction"]),
-        "impacts_per_mesh_period": w_head["impacts_per_mesh_period"],
-        "rms_window_t_start_s": w_head["t_start_s"],
-        "rms_window_t_end_s": w_head["t_end_s"],
-        "x_rms_startup_inclusive_m": w_all["x_rms_m"],
-        "F_rms_startup_inclusive_N": w_all["F_rms_N"],
-        "F_max_startup_inclusive_N": float(w_all["F_max_N"]),
-        "contact_loss_fraction_startup_inclusive": float(w_all["contact_loss_fraction"]),
-        "impacts_per_mesh_period_startup_inclusive": w_all["impacts_per_mesh_period"],
-        "x_rms_steady_m": w_steady["x_rms_m"],
-        "F_rms_steady_N": w_steady["F_rms_N"],
-        "F_max_steady_N": float(w_steady["F_max_N"]),
-        "steady_window_t_start_s": w_steady["t_start_s"],
-        "steady_window_t_end_s": w_steady["t_end_s"],
-        "static_load_N": F_static,
-        "static_deflection_m": mdl.static_deflection_m(model),
-        "static_equilibrium_m": mdl.static_equilibrium_m(model),
-        "equivalent_mass_kg": mdl.equivalent_mass_kg(model),
-        "natural_frequency_Hz": mdl.natural_frequency_Hz(model),
-        "mesh_frequency_Hz": mdl.mesh_frequency_Hz(model),
-        "damping_ratio": mdl.damping_ratio(model),
-        "damping_N_s_per_m": mdl.damping_N_s_per_m(model),
-        "step_s": h,
-        "duration_s": t_end,
-        "backlash_crossings_located": sim["backlash_crossings_located"],
-    }
-    if history:
-        out["history"] = sim["history"]
-    if poincare:
-        out["poincare"] = sim["poincare"]
-    return out
+    return CaseResponse(
+        reading=name,
+        force_definition=settings.force_definition,
+        start=settings.start,
+        x_rms_m=w_head["x_rms_m"],
+        F_rms_N=w_head["F_rms_N"],
+        F_max_N=float(w_head["F_max_N"]),
+        F_mean_N=float(w_head["F_mean_N"]),
+        x_mean_m=float(w_head["x_mean_m"]),
+        x_max_m=float(w_head["x_max_m"]),
+        x_min_m=float(w_head["x_min_m"]),
+        elastic_force_rms_N=w_head["elastic_force_rms_N"],
+        dynamic_factor=float(w_head["F_max_N"]) / F_static if F_static != 0 else float("nan"),
+        contact_loss_fraction=float(w_head["contact_loss_fraction"]),
+        back_side_contact_fraction=float(w_head["back_side_contact_fraction"]),
+        impacts_per_mesh_period=w_head["impacts_per_mesh_period"],
+        rms_window_t_start_s=w_head["t_start_s"],
+        rms_window_t_end_s=w_head["t_end_s"],
+        x_rms_startup_inclusive_m=w_all["x_rms_m"],
+        F_rms_startup_inclusive_N=w_all["F_rms_N"],
+        F_max_startup_inclusive_N=float(w_all["F_max_N"]),
+        contact_loss_fraction_startup_inclusive=float(w_all["contact_loss_fraction"]),
+        impacts_per_mesh_period_startup_inclusive=w_all["impacts_per_mesh_period"],
+        x_rms_steady_m=w_steady["x_rms_m"],
+        F_rms_steady_N=w_steady["F_rms_N"],
+        F_max_steady_N=float(w_steady["F_max_N"]),
+        steady_window_t_start_s=w_steady["t_start_s"],
+        steady_window_t_end_s=w_steady["t_end_s"],
+        static_load_N=F_static,
+        static_deflection_m=mdl.static_deflection_m(model),
+        static_equilibrium_m=mdl.static_equilibrium_m(model),
+        equivalent_mass_kg=mdl.equivalent_mass_kg(model),
+        natural_frequency_Hz=mdl.natural_frequency_Hz(model),
+        mesh_frequency_Hz=mdl.mesh_frequency_Hz(model),
+        damping_ratio=mdl.damping_ratio(model),
+        damping_N_s_per_m=mdl.damping_N_s_per_m(model),
+        step_s=h,
+        duration_s=t_end,
+        backlash_crossings_located=sim["backlash_crossings_located"],
+        history=sim["history"] if history else None, poincare=sim["poincare"] if poincare else None,
+    )

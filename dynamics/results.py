@@ -1,9 +1,9 @@
 """Results of the 'dynamics', 'sensitivity' and 'sweep' stages. SI units.
 
 The three readings of the paper (as-printed, physical, paper-reporting; docs/dynamics.md) are
-keyed by name, in ``reading_order``. A reading's response is the headline dictionary of
-:func:`dynamics.response.run_case` (unit-suffixed keys, e.g. ``x_rms_m``, ``F_rms_N``; with
-``history`` and ``poincare`` arrays in the dynamics stage).
+keyed by name, in ``reading_order``. A reading's response is a
+:class:`dynamics.case_response.CaseResponse` (with its ``history`` and ``poincare`` arrays in the
+dynamics stage).
 """
 from __future__ import annotations
 
@@ -52,7 +52,7 @@ class DynamicsResult:
     ----------
     reading_order : list of str
         The readings, in the order they are reported.
-    readings : dict of str to dict
+    readings : dict of str to CaseResponse
         Per reading, the ``run_case`` response with histories and the Poincare section.
     descriptions : dict of str to str
         Per reading, what it assumes.

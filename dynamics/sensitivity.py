@@ -42,7 +42,7 @@ def assemble_tables(keys, results, reference_factor: float = 1.0):
     Parameters
     ----------
     keys : list of (parameter, factor)
-    results : list of dicts from :func:`run_case`, same order.
+    results : list of :class:`dynamics.case_response.CaseResponse` from :func:`run_case`, same order.
     reference_factor : float
         The factor the change rates refer to (1.0 = 100 %).
 
@@ -54,7 +54,7 @@ def assemble_tables(keys, results, reference_factor: float = 1.0):
     """
     tables = {}
     for (p, f), r in zip(keys, results):
-        tables.setdefault(p, []).append({"factor": f, "x_rms_m": r["x_rms_m"], "F_rms_N": r["F_rms_N"]})
+        tables.setdefault(p, []).append({"factor": f, "x_rms_m": r.x_rms_m, "F_rms_N": r.F_rms_N})
     for p, rows in tables.items():
         rows.sort(key=lambda row: row["factor"])
         ref = [row for row in rows if math.isclose(row["factor"], reference_factor)]

@@ -20,6 +20,7 @@ from . import design_model as dm
 from . import model as mdl
 from . import paper_values
 from . import readings as R
+from .case_response import CaseResponse
 from .response import run_case
 from .results import DynamicsResult, SourceComparison
 
@@ -36,7 +37,7 @@ HEADLINE_KEYS = (
 )
 
 
-def run_reading(reading: R.Reading) -> dict:
+def run_reading(reading: R.Reading) -> CaseResponse:
     """run_case with histories and the Poincare section (top level: picklable for ctx.map_items)."""
     return run_case(reading, history=True, poincare=True)
 
@@ -69,7 +70,7 @@ def build_readings(design, excitation: ExcitationResult) -> dict:
     return readings
 
 
-def source_comparison(design, excitation: ExcitationResult, fe_physical: dict) -> list[SourceComparison]:
+def source_comparison(design, excitation: ExcitationResult, fe_physical: CaseResponse) -> list[SourceComparison]:
     """FE-derived k(t) against the paper's Table 2, both run in the physical reading.
 
     Returns one :class:`dynamics.results.SourceComparison` per source: mean stiffness,
@@ -89,7 +90,7 @@ def source_comparison(design, excitation: ExcitationResult, fe_physical: dict) -
         rows.append(SourceComparison(source=source, stiffness_mean_N_per_m=float(np.asarray(exc.a_N_per_m)[0]),
                                      stiffness_ripple_N_per_m=float(k.max() - k.min()), lever_arm_pinion_m=R1,
                                      torsional_stiffness_mean_N_m_per_rad=float(np.asarray(exc.a_N_per_m)[0]) * R1 ** 2,
-                                     x_rms_m=out["x_rms_m"], F_rms_N=out["F_rms_N"], F_max_N=out["F_max_N"]))
+                                     x_rms_m=out.x_rms_m, F_rms_N=out.F_rms_N, F_max_N=out.F_max_N))
     return rows
 
 
@@ -132,11 +133,11 @@ def compute(design, inputs, ctx) -> DynamicsResult:
 
 def _headline(result, name):
     out = result.readings[name]
-    h = {k: out[k] for k in HEADLINE_KEYS if k in out}
+    h = {k: getattr(out, k) for k in HEADLINE_KEYS}
     h["force_reported"] = result.force_meaning[name]
     h["description"] = result.descriptions[name]
-    h["x_rms_vs_paper_relative"] = out["x_rms_m"] / result.paper_x_rms_m - 1.0
-    h["F_rms_vs_paper_relative"] = out["F_rms_N"] / result.paper_F_rms_N - 1.0
+    h["x_rms_vs_paper_relative"] = out.x_rms_m / result.paper_x_rms_m - 1.0
+    h["F_rms_vs_paper_relative"] = out.F_rms_N / result.paper_F_rms_N - 1.0
     return h
 
 
@@ -179,22 +180,22 @@ def comparison_markdown(result) -> str:
     for name in result.reading_order:
         o = result.readings[name]
         lines.append(
-            f"| {name} | {o['x_rms_m'] * 1e3:.5f} | {100 * (o['x_rms_m'] / px - 1):+.2f} % | {o['F_rms_N']:.4e} "
-            f"| {100 * (o['F_rms_N'] / pF - 1):+.2f} % | {o['F_max_N']:.4e} | {100 * o['contact_loss_fraction']:.1f} % "
-            f"| {o['impacts_per_mesh_period']:.3g} | {o['rms_window_t_start_s']:g}..{o['rms_window_t_end_s']:g} "
+            f"| {name} | {o.x_rms_m * 1e3:.5f} | {100 * (o.x_rms_m / px - 1):+.2f} % | {o.F_rms_N:.4e} "
+            f"| {100 * (o.F_rms_N / pF - 1):+.2f} % | {o.F_max_N:.4e} | {100 * o.contact_loss_fraction:.1f} % "
+            f"| {o.impacts_per_mesh_period:.3g} | {o.rms_window_t_start_s:g}..{o.rms_window_t_end_s:g} "
             f"| {result.force_meaning[name]} |")
     lines += ["", "Start-up included (0 .. end of run):", "",
               "| reading | x_rms (mm) | F_rms (N) | F_max (N) | contact loss |", "|---|---|---|---|---|"]
     for name in result.reading_order:
         o = result.readings[name]
-        lines.append(f"| {name} | {o['x_rms_startup_inclusive_m'] * 1e3:.5f} | {o['F_rms_startup_inclusive_N']:.4e} "
-                     f"| {o['F_max_startup_inclusive_N']:.4e} | {100 * o['contact_loss_fraction_startup_inclusive']:.1f} % |")
+        lines.append(f"| {name} | {o.x_rms_startup_inclusive_m * 1e3:.5f} | {o.F_rms_startup_inclusive_N:.4e} "
+                     f"| {o.F_max_startup_inclusive_N:.4e} | {100 * o.contact_loss_fraction_startup_inclusive:.1f} % |")
     lines += ["", "Readings:", ""]
     for name in result.reading_order:
         o = result.readings[name]
-        lines.append(f"- **{name}**: {result.descriptions[name]}. Damping ratio {o['damping_ratio']:.3g} "
-                     f"(c = {o['damping_N_s_per_m']:.4g} N s/m), static load {o['static_load_N']:.5g} N, "
-                     f"static deflection {o['static_deflection_m'] * 1e6:.4g} um.")
+        lines.append(f"- **{name}**: {result.descriptions[name]}. Damping ratio {o.damping_ratio:.3g} "
+                     f"(c = {o.damping_N_s_per_m:.4g} N s/m), static load {o.static_load_N:.5g} N, "
+                     f"static deflection {o.static_deflection_m * 1e6:.4g} um.")
     lines += [
         "",
         "Reference figures of NOTES.md for the paper's own pair: as printed over 1 s from rest "
@@ -210,7 +211,7 @@ def comparison_markdown(result) -> str:
 
 
 def _write_history(out, path_stem):
-    h, p = out["history"], out["poincare"]
+    h, p = out.history, out.poincare
     np.savez_compressed(f"{path_stem}.npz", t_s=h["t_s"], x_m=h["x_m"], v_m_per_s=h["v_m_per_s"], F_N=h["F_N"],
                         elastic_force_N=h["elastic_force_N"], poincare_t_s=p["t_s"], poincare_x_m=p["x_m"],
                         poincare_v_m_per_s=p["v_m_per_s"])
@@ -224,13 +225,13 @@ def _write_history(out, path_stem):
 def _figures(result, name, outdir):
     from . import plots
     o = result.readings[name]
-    h, p = o["history"], o["poincare"]
+    h, p = o.history, o.poincare
     t, x, v, F = h["t_s"], h["x_m"], h["v_m_per_s"], h["F_N"]
-    T_mesh = 1.0 / o["mesh_frequency_Hz"]
-    w0, w1 = o["rms_window_t_start_s"], o["rms_window_t_end_s"]
+    T_mesh = 1.0 / o.mesh_frequency_Hz
+    w0, w1 = o.rms_window_t_start_s, o.rms_window_t_end_s
     zoom = (w1 - min(10 * T_mesh, 0.5 * (w1 - w0)), w1)   # last 10 mesh periods, at most half the window
     startup_end = w0 if w0 > 0 else None
-    flabel = "k x" if o["force_definition"] == mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT else "F"
+    flabel = "k x" if o.force_definition == mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT else "F"
     b = result.half_backlash_m[name]
     sel = (t >= w0) & (t <= w1)
     psel = (p["t_s"] >= w0) & (p["t_s"] <= w1)
@@ -238,10 +239,10 @@ def _figures(result, name, outdir):
                             startup_end_s=startup_end, force_label=flabel)
     plots.plot_phase_portrait(x[sel], v[sel], outdir / f"{name}_phase_portrait.png", p["x_m"][psel],
                               p["v_m_per_s"][psel], b)
-    plots.plot_spectrum(t, x, outdir / f"{name}_spectrum_x.png", o["mesh_frequency_Hz"], window_s=(w0, w1),
-                        natural_frequency_Hz=o["natural_frequency_Hz"], n_orders=12, label="x (m)")
-    plots.plot_spectrum(t, F, outdir / f"{name}_spectrum_F.png", o["mesh_frequency_Hz"], window_s=(w0, w1),
-                        natural_frequency_Hz=o["natural_frequency_Hz"], n_orders=12, label=f"{flabel} (N)")
+    plots.plot_spectrum(t, x, outdir / f"{name}_spectrum_x.png", o.mesh_frequency_Hz, window_s=(w0, w1),
+                        natural_frequency_Hz=o.natural_frequency_Hz, n_orders=12, label="x (m)")
+    plots.plot_spectrum(t, F, outdir / f"{name}_spectrum_F.png", o.mesh_frequency_Hz, window_s=(w0, w1),
+                        natural_frequency_Hz=o.natural_frequency_Hz, n_orders=12, label=f"{flabel} (N)")
     skip = int(math.ceil(w0 / T_mesh - 1e-9))
     plots.plot_poincare(p["x_m"], p["v_m_per_s"], outdir / f"{name}_poincare.png", skip=skip)
 

@@ -8,5 +8,5 @@ from dynamics.response import run_case
 
 for name in readings.READING_NAMES:
     out = run_case(readings.reading(name))
-    print(f"{name:16s} x_rms = {out['x_rms_m'] * 1e3:.5f} mm   F_rms = {out['F_rms_N']:.4e} N   "
-          f"contact loss {100 * out['contact_loss_fraction']:.1f} %")
+    print(f"{name:16s} x_rms = {out.x_rms_m * 1e3:.5f} mm   F_rms = {out.F_rms_N:.4e} N   "
+          f"contact loss {100 * out.contact_loss_fraction:.1f} %")

@@ -21,11 +21,11 @@ def test_amplitude_spectrum_of_known_sine():
 
 def test_figures_are_written(tmp_path):
     out = run_case(R.physical(duration_s=0.02), history=True, poincare=True)
-    h, p = out["history"], out["poincare"]
+    h, p = out.history, out.poincare
     paths = [
         plots.plot_time_history(h["t_s"], h["x_m"], h["F_N"], tmp_path / "time.png", startup_end_s=0.005),
         plots.plot_phase_portrait(h["x_m"], h["v_m_per_s"], tmp_path / "phase.png", p["x_m"], p["v_m_per_s"], 0.12e-3),
-        plots.plot_spectrum(h["t_s"], h["x_m"], tmp_path / "spec.png", out["mesh_frequency_Hz"], window_s=(0.01, 0.02)),
+        plots.plot_spectrum(h["t_s"], h["x_m"], tmp_path / "spec.png", out.mesh_frequency_Hz, window_s=(0.01, 0.02)),
         plots.plot_poincare(p["x_m"], p["v_m_per_s"], tmp_path / "poinc.png", skip=1),
     ]
     tables = S.sensitivity_tables(R.paper_reporting(duration_s=0.005, rms_window_s=(0.0, 0.005)),

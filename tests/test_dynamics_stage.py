@@ -73,28 +73,28 @@ def test_design_readings_match_the_paper_readings(paper_design, excitation):
 
 def test_dynamics_stage_reproduces_paper_headline_and_writes_outputs(paper_design, dynamics_result, tmp_path):
     c = dynamics_result.readings[R.PAPER_REPORTING]
-    assert c["x_rms_m"] == pytest.approx(P.HEADLINE["x_rms_m"], rel=5e-3)
-    assert c["F_rms_N"] == pytest.approx(P.HEADLINE["F_rms_N"], rel=5e-3)
+    assert c.x_rms_m == pytest.approx(P.HEADLINE["x_rms_m"], rel=5e-3)
+    assert c.F_rms_N == pytest.approx(P.HEADLINE["F_rms_N"], rel=5e-3)
     b = dynamics_result.readings[R.PHYSICAL]
     # physical steady state: in contact all the time, mean force = static load T1/R1
-    assert b["contact_loss_fraction"] == 0.0
-    assert b["F_mean_N"] == pytest.approx(100.0 / 15.59e-3, rel=2e-3)
+    assert b.contact_loss_fraction == 0.0
+    assert b.F_mean_N == pytest.approx(100.0 / 15.59e-3, rel=2e-3)
     stage.write(dynamics_result, tmp_path, paper_design)
     s = json.loads((tmp_path / "summary.json").read_text())
-    assert s["reading"] == R.PHYSICAL and s["x_rms_m"] == pytest.approx(b["x_rms_m"])
+    assert s["reading"] == R.PHYSICAL and s["x_rms_m"] == pytest.approx(b.x_rms_m)
     for key in ("x_rms_m", "F_rms_N", "F_max_N", "dynamic_factor", "contact_loss_fraction", "impacts_per_mesh_period",
                 "static_deflection_m", "natural_frequency_Hz", "mesh_frequency_Hz", "damping_ratio",
                 "damping_N_s_per_m", "rms_window_t_start_s", "rms_window_t_end_s", "x_rms_startup_inclusive_m",
                 "F_rms_startup_inclusive_N"):
         assert key in s and key in s[R.AS_PRINTED] and key in s[R.PAPER_REPORTING], key
-    assert s[R.PAPER_REPORTING]["x_rms_m"] == pytest.approx(c["x_rms_m"])
+    assert s[R.PAPER_REPORTING]["x_rms_m"] == pytest.approx(c.x_rms_m)
     assert "k(t) x(t)" in s[R.PAPER_REPORTING]["force_reported"]
     assert s["mesh_frequency_Hz"] == pytest.approx(300.0)
     for name in R.READING_NAMES:
         for suffix in ("time_history", "phase_portrait", "spectrum_x", "spectrum_F", "poincare"):
             assert (tmp_path / f"{name}_{suffix}.png").stat().st_size > 1000
         h = np.load(tmp_path / f"history_{name}.npz")
-        assert h["t_s"].size == dynamics_result.readings[name]["history"]["t_s"].size
+        assert h["t_s"].size == dynamics_result.readings[name].history["t_s"].size
         assert (tmp_path / f"history_{name}.csv").stat().st_size > 1000
     md = (tmp_path / "paper_comparison.md").read_text()
     assert all(name in md for name in R.READING_NAMES)

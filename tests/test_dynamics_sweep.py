@@ -88,7 +88,7 @@ def test_sweep_from_equilibrium_equals_the_dynamics_stage(tmp_path):
                          ("x_mean_m", "x_mean_m"), ("dynamic_factor", "dynamic_factor"),
                          ("contact_loss_fraction", "contact_loss_fraction"),
                          ("backside_fraction", "back_side_contact_fraction")):
-            assert row[key] == pytest.approx(out[ref], rel=1e-9, abs=1e-300), (n, key)
+            assert row[key] == pytest.approx(getattr(out, ref), rel=1e-9, abs=1e-300), (n, key)
     assert result.rows["equilibrium"][1]["backside_fraction"] > 0.1      # the rattling case
 
 
