@@ -35,6 +35,7 @@ def _angle(pair, s):
 def involute_references(tp, phi1, E, nu, torque) -> dict:
     """ISO 6336 values and (spur) the potential-energy curves at pinion angles ``phi1`` [rad]."""
     from geometry.involute.contact import path_of_contact
+    from geometry.tooth_pair import normal_force
     from . import potential_energy as PE
     from .fe_references import iso6336_values
     pair = tp.pair
@@ -51,7 +52,7 @@ def involute_references(tp, phi1, E, nu, torque) -> dict:
     mesh = PE.mesh_stiffness(pair, n=400, youngs_modulus=E, poisson=nu, bore_radius=bores)
     shares = PE.compliance_shares(pair, p["C"], youngs_modulus=E, poisson=nu, bore_radius=bores)
     # the same beams with the load-dependent line contact of Weber & Banaschek (one pair carries T)
-    F = torque / pair.base_radius(1)
+    F = normal_force(torque, pair.base_radius(1))
     K_wb = np.full(len(s), np.nan)
     K_wb[inside] = PE.pair_stiffness(pair, np.clip(s[inside], p["A"], p["E"]), E, nu, bores,
                                      contact="weber-banaschek", force=F)["k"]

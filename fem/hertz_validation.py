@@ -11,10 +11,9 @@ import time
 
 import numpy as np
 
-from .contact import (cell_average_matrix, contact_compliance, interpolation_matrix,
-                      prepare_surface, solve_contact)
+from .contact import cell_average_matrix, interpolation_matrix, prepare_surface, solve_contact
 from .elasticity import ClampedBody
-from .near_field import love_rectangles
+from .near_field import get as near_field_model
 from geometry.hertz import effective_modulus, hertz_circular
 from .hertz_case import mesh_hertz_bodies
 
@@ -55,12 +54,14 @@ def sphere_grid(R1: float, spacing: float, radius: float, n_sub: int = 2):
 
 
 def hertz_problem(ball, socket, R1, R2, E, nu, grid_spacing, grid_radius,
-                  n_sub=2, depth=None):
+                  n_sub=2, near_field="fe", h_contact=None):
     """Factorise both bodies, compute the compliances and the contact data.
 
-    ``depth`` [m], or a sequence of depths: take the near field from the half-space and read the
-    FE this deep below the contact faces (fem.near_field); None: the FE carries the whole compliance.
+    ``near_field`` names the compliance model (fem.near_field), the one the gear stage uses;
+    ``h_contact`` [m], the element size at the contact, sets its reading depths.
     """
+    model = near_field_model(near_field)
+    depth = model.depth(h_contact)
     t0 = time.perf_counter()
     c1, c2 = np.array([0, 0, R1]), np.array([0, 0, R2])
     b1 = ClampedBody(ball.mesh, ball.nodes["fixed"], E, nu)
@@ -87,11 +88,7 @@ def hertz_problem(ball, socket, R1, R2, E, nu, grid_spacing, grid_radius,
     g0 = Avg @ (R2 - dist)
     W1 = Avg @ interpolation_matrix(s1, x, n_pair)
     W2 = Avg @ interpolation_matrix(s2, y, -n_pair)
-    if depth is None:
-        C = contact_compliance(W1, s1.G, W2, s2.G)
-    else:
-        C = contact_compliance(W1, s1.G_far, W2, s2.G_far) + \
-            2.0 * love_rectangles(uv, (grid_spacing, grid_spacing), E, nu)
+    C = model.compliance(W1, s1, W2, s2, uv, (grid_spacing, grid_spacing), E, nu)
     m = Avg @ (-n_pair[2])     # body 1 moves by theta along -z
     t_cc = time.perf_counter() - t0 - t_fact - t_infl
     return dict(bodies=(b1, b2), surfaces=(s1, s2), W=(W1, W2), C=C, g0=g0,
@@ -105,7 +102,7 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
                    R1: float = 6.0e-3, R2: float = 6.6e-3, E: float = HERTZ_E_PA,
                    nu: float = HERTZ_NU, grid_factor: float = 0.5,
                    h_max: float = 2.0e-3, free: bool = True,
-                   n_sub: int = 2, depth_factors=None) -> dict:
+                   n_sub: int = 2, near_field: str = "fe") -> dict:
     """Run the Hertz validation; returns measured and reference values (SI).
 
     Parameters
@@ -114,8 +111,8 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
     loads : normal loads [N]; the last-but-one... every load is solved and
         the force-approach law w = c1 F^(2/3) - c2 F is fitted over them.
     grid_factor : contact grid spacing / h_contact.
-    depth_factors : the half-space near field, the FE read at these multiples of h_contact
-        below the faces (fem.near_field, e.g. ``near_field.DEPTH_FACTORS``); None: the FE alone.
+    near_field : the compliance model, a key of ``fem.near_field.NEAR_FIELDS`` ("fe": the FE
+        alone; "half-space": the half-space near field with the FE read below the faces).
     """
     t0 = time.perf_counter()
     ball, socket = mesh_hertz_bodies(R1, R2, h_contact, h_max=h_max,
@@ -126,7 +123,7 @@ def validate_hertz(h_contact: float = 0.3e-3, loads=(400.0, 800.0, 1600.0, 2400.
     a_max = hertz_circular(max(loads), R_eff, E_star)["a_m"]
     spacing = grid_factor * h_contact
     prob = hertz_problem(ball, socket, R1, R2, E, nu, spacing, 1.35 * a_max,
-                         n_sub, None if depth_factors is None else [f * h_contact for f in depth_factors])
+                         n_sub, near_field, h_contact)
     rows = []
     for F in loads:
         t1 = time.perf_counter()

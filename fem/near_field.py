@@ -73,7 +73,8 @@ def love_rectangles(uv: np.ndarray, cell, E: float, nu: float) -> np.ndarray:
 
 # ------------------------------------------------------------------ reading the FE at depth
 def _straight_tet_finder(mesh, k: int = 24):
-    """``find(P (3, n)) -> (cells, bary (4, n), inside)`` on the straight tetrahedra of ``mesh``."""
+    """``find(P (3, n)) -> (cells, reference coordinates (3, n), inside)`` on the straight tetrahedra
+    of ``mesh``."""
     V = mesh.p[:, mesh.t]                                    # (3, 4, ne)
     tree = cKDTree(V.mean(axis=1).T)
     T = np.stack([V[:, 1] - V[:, 0], V[:, 2] - V[:, 0], V[:, 3] - V[:, 0]], axis=1)  # (3, 3, ne)
@@ -152,14 +153,13 @@ class DepthReader:
     displacement there, for the correction matrix ``u_FE(y_i; x_j) - B(y_i; x_j)``."""
 
     def __init__(self, body, X: np.ndarray, normals: np.ndarray, depth: float):
-        self.y, self.depth_m, cells, ref, src = depth_points(body.mesh, X, normals, depth)
+        _, self.depth_m, cells, ref, src = depth_points(body.mesh, X, normals, depth)
         P = probes_at(body.basis, cells, ref)
         n = X.shape[1]
         # rows c * n + i of P give component c at y_i; fold the normal n_i in: (n, n_dofs)
         self._Pn = sum(P[c * n:(c + 1) * n].multiply(normals[c, src][:, None]) for c in range(3)).tocsr()
         self.X, self.E, self.nu = X[:, src], body.E, body.nu
         self.X_loads = X
-        self.n_proxied = int(np.sum(src != np.arange(n)))
 
     def fe(self, U: np.ndarray) -> np.ndarray:
         """n_i . u(y_i) for displacement fields U (n_dofs, k): (n, k) [m]."""

@@ -101,8 +101,7 @@ def test_registry_names_the_choices():
 @pytest.fixture(scope="module")
 def coarse_hertz():
     # h = 0.8 mm is about the Hertz radius (0.88 mm at 1600 N): the FE alone misses the local field
-    return {m: validate_hertz(h_contact=0.8e-3, loads=(800.0, 1600.0), depth_factors=df)
-            for m, df in (("fe", None), ("half-space", NF.DEPTH_FACTORS))}
+    return {m: validate_hertz(h_contact=0.8e-3, loads=(800.0, 1600.0), near_field=m) for m in ("fe", "half-space")}
 
 
 def test_half_space_near_field_on_a_coarse_hertz_mesh(coarse_hertz):
