@@ -134,11 +134,12 @@ def _reference_summary(r) -> dict:
     pe = refs.get("potential_energy")
     if pe:
         from analytic.references import zone_ratios
-        zones = zone_ratios(r.phi_rad, np.where(r.in_contact, r.K_N_per_m, np.nan), pe["K_N_per_m"], pe["zones"])
+        K_fe = np.where(r.in_contact, r.K_N_per_m, np.nan)
+        zones = zone_ratios(r.phi_rad, K_fe, pe["K_N_per_m"], pe["zones"])
         wb = pe.get("weber_banaschek")
         if wb:
             out["single_pair_fe_over_potential_energy_weber_banaschek"] = zone_ratios(
-                r.phi_rad, np.where(r.in_contact, r.K_N_per_m, np.nan), wb["K_N_per_m"], pe["zones"])
+                r.phi_rad, K_fe, wb["K_N_per_m"], pe["zones"])
         out.update(single_pair_fe_over_potential_energy=zones,
                    potential_energy_compliance_shares_pitch_point=pe["shares_at_pitch_point"],
                    potential_energy_bore_radius_m=list(pe["bore_radius_m"]))
