@@ -62,6 +62,10 @@ def test_signed_distance_of_a_helical_bar_is_the_transverse_and_the_normal_dista
         assert abs(ref) < abs(exact[i])                         # the normal distance is the shorter
     outside = solid.signed_distance(np.array([[c0, 0.0, 12e-3]]))[0]
     assert outside[0] == FAR                                     # beyond the face: no solid
+    # a bounded search: the same distances where a surface point is within the radius, FAR beyond
+    db, _ = solid.signed_distance(X, search_radius=0.5e-3)
+    assert np.array_equal(db[np.abs(exact) < 0.4e-3], dn[np.abs(exact) < 0.4e-3])
+    assert np.all(db[np.abs(exact) > 0.6e-3] == FAR)
 
 
 @pytest.fixture(scope="module")

@@ -178,7 +178,7 @@ def _measure(gp, mem, qw, sw, X, phi, delta2, fine, reach, teeth):
             for t in np.unique(cand):
                 sel = cand == t
                 Yt = Yn[sel] @ _rot_z(t * s.pitch)      # into the reference tooth's frame (rotate by -t p)
-                d, r = s.solid.signed_distance(Yt, order=4 if fine else 2)
+                d, r = s.solid.signed_distance(Yt, order=4 if fine else 2, search_radius=SEARCH_RADIUS_M)
                 better = d < best_d[sel]
                 w = np.flatnonzero(sel)[better]
                 best_d[w], best_t[w], best_r[w], best_y[w] = d[better], t, r[better], Yt[better]
@@ -188,6 +188,12 @@ def _measure(gp, mem, qw, sw, X, phi, delta2, fine, reach, teeth):
 
 #: points farther than this outside the other member's tip cylinder are not measured [m]
 REACH_M = 0.5e-3
+#: points with no surface point of the other tooth within this distance [m] are not measured
+#: (they are far outside it, or more than this deep inside, which shallower points of the same
+#: surface then report: a surface cannot enter a solid 1 mm deep without crossing the depths in
+#: between, sampled every 0.1-0.5 mm); bounding the nearest-point search makes the check 3-4 times
+#: faster, most points being millimetres away from the other tooth
+SEARCH_RADIUS_M = 1e-3
 
 
 def pair_clearance(gp, phi_ref: float, delta2: float = 0.0, sections: dict | None = None,

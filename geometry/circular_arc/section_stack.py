@@ -165,11 +165,14 @@ class SectionStack:
         return P, self.regions
 
     # ---- distance
-    def signed_distance(self, X, normal=True, n_near=1, order=4):
+    def signed_distance(self, X, normal=True, n_near=1, order=4, search_radius=np.inf):
         """Signed distance [m] of member-frame points X (M, 3) to the solid, negative inside, and
         the region of the nearest segment.  ``normal``: along the surface normal (first order),
         else in the transverse plane of the point; ``order`` 4: the section interpolated cubically
-        in z, 2: linearly (a coarse pass).  Points beyond the face: ``FAR``."""
+        in z, 2: linearly (a coarse pass).  Points beyond the face, and points with no segment
+        midpoint within ``search_radius`` [m] (inside or outside: the sign is not sought): ``FAR``.
+        A finite radius bounds the nearest-midpoint search, which for points far from the surface
+        is most of the cost."""
         X = np.asarray(X, float)
         zq = X[:, 2]
         d = np.full(len(X), FAR)
@@ -183,7 +186,14 @@ class SectionStack:
         cz, dcz = np.sum(W * cS, -1), np.sum(dW * cS, -1)
         Q = _turn(X[idx, :2], -cz)
         N = self.N
-        near = self.tree.query(np.column_stack([Q, zq[idx]]), k=n_near)[1].reshape(-1, n_near) % N
+        dist0, near = self.tree.query(np.column_stack([Q, zq[idx]]), k=n_near,
+                                      distance_upper_bound=search_radius)
+        found = np.isfinite(np.reshape(dist0, (len(idx), -1))[:, 0])
+        if not found.all():
+            idx, S, W, dW, cz, dcz, Q, near = (a[found] for a in (idx, S, W, dW, cz, dcz, Q, near))
+            if not len(idx):
+                return d, reg
+        near = near.reshape(-1, n_near) % N
         cand = np.concatenate([near + o for o in range(-2, 3)], axis=1) % N      # (P, C)
         D = self.D
 
