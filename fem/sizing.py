@@ -24,7 +24,17 @@ def memory_estimate(dofs: int) -> float:
     return PARDISO_BYTES_PER_DOF * dofs
 
 
-def _available_ram() -> float:
+def _available_ram(meminfo: str = "/proc/meminfo") -> float:
+    """Memory a new process can use [bytes]: Linux's MemAvailable (free pages plus the page cache
+    and buffers the kernel gives back on demand); elsewhere the free pages.  The free pages alone
+    read a few GB on a machine whose cache holds the rest, and refused runs that fit."""
+    try:
+        with open(meminfo) as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024.0
+    except OSError:
+        pass
     try:
         return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (ValueError, OSError, AttributeError):  # pragma: no cover

@@ -94,6 +94,21 @@ def test_bad_fe_input_exits_2_and_writes_nothing(design_variant, tmp_path, capsy
     assert not (results / "tiny_dofs" / "stiffness").exists()
 
 
+def test_preflight_refuses_a_mesh_larger_than_the_memory_and_counts_the_page_cache(design_variant, monkeypatch,
+                                                                                   tmp_path):
+    from fem import sizing
+    # a machine with 2 GB free and 18 GB of page cache the kernel gives back: 20 GB available
+    info = tmp_path / "meminfo"
+    info.write_text("MemTotal:       24000000 kB\nMemFree:         2000000 kB\n"
+                    "MemAvailable:   20000000 kB\nCached:         18000000 kB\n")
+    assert sizing._available_ram(str(info)) == 20000000 * 1024
+    assert sizing._available_ram(str(tmp_path / "absent")) > 0          # elsewhere: the free pages
+    design = load_design(design_variant(COARSE, name="coarse"))
+    monkeypatch.setattr(sizing, "_available_ram", lambda: 1e8)        # a 100 MB machine
+    with pytest.raises(DesignError, match=r"\[mesh\] the largest tooth mesh .* GB"):
+        stage.preflight(design)
+
+
 def test_coarse_variant_preflight_passes(design_variant):
     stage.preflight(load_design(design_variant(COARSE, name="coarse")))
 
