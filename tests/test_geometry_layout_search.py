@@ -44,3 +44,15 @@ def test_bad_arguments_exit_2(capsys):
 def test_a_variant_base_is_refused(capsys):
     assert layout_search.main([str(ROOT / "designs" / "paper-table2.toml")]) == 2
     assert "extends" in capsys.readouterr().err
+
+
+def test_face_placements_compared_on_one_path_match_the_exact_window():
+    """The search compares face placements on the layout's contact path solved once; each window
+    read there agrees with the contact analysis solved for that placement (Brent-refined ends)."""
+    gp = pair_geometry(load_design(ROOT / "designs" / "paper.toml"))
+    path = layout_search._Path(gp)
+    for d1, d2 in ((0.0, 0.0), (-1e-3, 2e-3), (2e-3, -3e-3)):
+        moved = gp.with_(face_centre1=gp.face_centre1 + d1, face_centre2=gp.face_centre2 + d2)
+        a, b = tca.engagement_window(moved)
+        assert path.window(moved) == pytest.approx(b - a, abs=math.radians(0.01))
+    assert layout_search.main([str(ROOT / "designs" / "hx2.toml"), "--jobs", "0"]) == 2

@@ -25,11 +25,15 @@ the base text with the chosen [gear] values, each commented with why, and the se
 from __future__ import annotations
 
 import argparse
+import contextlib
 import itertools
 import math
+import os
 import sys
 import tempfile
+import time
 import tomllib
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -52,7 +56,8 @@ GRID = dict(shaft_angle_deg=(103.0, 104.0, 105.0, 106.0, 108.0, 110.0, 112.0), h
 GEAR_OFFSETS_MM = tuple(np.arange(-8.0, 8.01, 2.0))
 PINION_OFFSETS_MM = (-3.0, 0.0)
 FILLETS = (0.3, 0.2, 0.1, 0.05)
-SOLID_CHECKS = 3          # layouts (best first) that get the solids and interference check
+SOLID_CHECKS = 3          # layouts (best first) that must pass the solids and interference check
+MAX_SOLID_CHECKS = 8      # at most this many are checked (the rest are reported "window ok": deferred)
 
 
 @dataclass
@@ -75,20 +80,42 @@ def _design(base_text: str, values: dict, folder: Path):
     text = base_text
     for k, v in values.items():
         text = edit_toml(text, "gear", k, f"{v:g}")
-    path = folder / "candidate.toml"
+    path = folder / f"candidate-{os.getpid()}.toml"        # one per worker process
     path.write_text(text)
     return load_design(path)
 
 
-def _window(design):
-    gp = pair_geometry(design)
-    a, b = tca.engagement_window(gp)
-    return gp, a, b
+#: pinion angles of the shared path on which the face placements are compared (0.5 deg apart)
+PATH_SCAN = 721
+
+
+class _Path:
+    """The contact path of one layout on a dense grid of pinion angles, in the coordinates the
+    window's edges are measured on.  Where the faces sit does not move the path (the flanks and
+    the contact-root table do not depend on it), so one solve serves every face placement."""
+
+    def __init__(self, gp):
+        self.phis = tca.scan_angles(gp, PATH_SCAN)
+        x, _ = tca.solve_contact(gp, self.phis, strict=False)
+        self.fc = tca.path_coordinates(gp, x)
+
+    def window(self, gp) -> float:
+        """Engagement angle [rad] of ``gp``'s face placement on this path (the zero crossings of
+        the excess interpolated linearly between the scanned angles: within 0.01 deg of
+        :func:`tca.engagement_window`); GeometryError as that."""
+        ex = np.max(np.stack(list(tca.excess_on_path(gp, self.fc).values())), axis=0)
+        ex = np.where(np.isfinite(ex), ex, np.inf)
+        i0, i1 = tca.window_on_scan(gp, self.phis, ex)
+        cross = lambda j, k: self.phis[j] + (self.phis[k] - self.phis[j]) * ex[j] / (ex[j] - ex[k])
+        return float(cross(i1, i1 + 1) - cross(i0 - 1, i0))
 
 
 def place_faces(base_text, layout: dict, folder, target_rad, tolerance_rad):
-    """Face offsets of ``layout`` whose window is nearest the target: (values, gp, (a, b)) or None."""
-    best = None
+    """Face offsets of ``layout`` whose window is nearest the target: (values, gp, (a, b)) or None.
+
+    The placements are compared on the layout's path solved once (:class:`_Path`); the chosen
+    one's window is then solved exactly (:func:`tca.engagement_window`)."""
+    best, path = None, None
     grid = [(o1, o2) for o1 in PINION_OFFSETS_MM for o2 in GEAR_OFFSETS_MM]
     seen = {}
     for stage in (0, 1):
@@ -101,17 +128,23 @@ def place_faces(base_text, layout: dict, folder, target_rad, tolerance_rad):
             if key in seen:
                 continue
             try:
-                gp, a, b = _window(_design(base_text, vals, folder))
+                gp = pair_geometry(_design(base_text, vals, folder))
+                path = path or _Path(gp)
+                width = path.window(gp)
             except (GeometryError, DesignError):
                 seen[key] = None
                 continue
-            seen[key] = (vals, gp, (a, b))
-            miss = abs((b - a) - target_rad)
-            if best is None or miss < abs((best[2][1] - best[2][0]) - target_rad):
+            seen[key] = (vals, gp, width)
+            if best is None or abs(width - target_rad) < abs(best[2] - target_rad):
                 best = seen[key]
-    if best is None or abs((best[2][1] - best[2][0]) - target_rad) > tolerance_rad:
-        return best, False
-    return best, True
+    if best is None:
+        return None, False
+    vals, gp, _ = best
+    try:
+        a, b = tca.engagement_window(gp)
+    except GeometryError:
+        return None, False
+    return (vals, gp, (a, b)), abs((b - a) - target_rad) <= tolerance_rad
 
 
 def _ellipse(design, gp, window):
@@ -165,31 +198,53 @@ def check_solids(base_text, c: Candidate, folder, fillets=FILLETS) -> Candidate:
             c.values, c.status = vals, "ok"
             return c
         c.notes.append(f"fillet {f:g} m_n: {interference.describe(cl)}")
+        if "root fillet" not in (cl.where.get("gear_region"), cl.where.get("pinion_region")):
+            c.status = f"interferes away from the root fillets ({interference.describe(cl)})"[:120]
+            return c                   # a smaller fillet cannot help
     c.status = "interferes with every fillet tried"
     return c
 
 
+def _evaluate_one(args):
+    base_text, layout, folder, target, tol = args
+    return evaluate(base_text, layout, folder, target, tol)
+
+
+def _check_one(args):
+    base_text, c, folder, fillets = args
+    return check_solids(base_text, c, folder, fillets)
+
+
 def search(base_path, target_deg=160.0, tolerance_deg=4.0, grid=None, fillets=FILLETS,
-           solid_checks=SOLID_CHECKS, log=print):
-    """All candidates, best first (``status == "ok"`` are the feasible ones)."""
+           solid_checks=SOLID_CHECKS, log=print, jobs=1):
+    """All candidates, best first (``status == "ok"`` are the feasible ones); ``jobs`` worker
+    processes evaluate the layouts (and check their solids, ``jobs`` at a time)."""
     grid = dict(GRID if grid is None else grid)
     base_text = Path(base_path).read_text()
     target, tol = math.radians(target_deg), math.radians(tolerance_deg)
     names = list(grid)
-    out = []
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, \
+            (ProcessPoolExecutor(jobs) if jobs > 1 else contextlib.nullcontext()) as pool:
+        run = pool.map if pool is not None else map
         folder = Path(tmp)
-        combos = list(itertools.product(*(grid[n] for n in names)))
-        for i, combo in enumerate(combos):
+        layouts = []
+        for combo in itertools.product(*(grid[n] for n in names)):
             layout = dict(zip(names, combo))
             layout["helix_angle_gear_deg"] = layout["shaft_angle_deg"] - layout["helix_angle_pinion_deg"]
-            c = evaluate(base_text, layout, folder, target, tol)
-            log(f"[{i + 1}/{len(combos)}] " + _row(c))
+            layouts.append(layout)
+        out = []
+        for c in run(_evaluate_one, [(base_text, lay, folder, target, tol) for lay in layouts]):
             out.append(c)
+            log(f"[{len(out)}/{len(layouts)}] " + _row(c))
         ranked = sorted(out, key=_rank)
-        for c in [c for c in ranked if c.status == "window ok"][:solid_checks]:
-            check_solids(base_text, c, folder, fillets)
-            log("solids: " + _row(c))
+        todo = [c for c in ranked if c.status == "window ok"][:MAX_SOLID_CHECKS]
+        passed, step = 0, max(jobs, 1)
+        while todo and passed < solid_checks:
+            batch, todo = todo[:step], todo[step:]
+            for old, c in zip(batch, run(_check_one, [(base_text, c, folder, fillets) for c in batch])):
+                out[out.index(old)] = c
+                log("solids: " + _row(c))
+                passed += c.status == "ok"
     return sorted(out, key=_rank)
 
 
@@ -254,9 +309,14 @@ def main(argv=None) -> int:
     p.add_argument("--tolerance-deg", type=float, default=4.0, help="accepted |window - target| [deg]")
     p.add_argument("--out", help="design file to write the best layout to")
     p.add_argument("--name", help="[design] name of the written file")
+    p.add_argument("--jobs", type=int, default=len(os.sched_getaffinity(0)),
+                   help="worker processes (default: the cores this process may use)")
     a = p.parse_args(argv)
     if not (1.0 <= a.target_engagement_deg <= 330.0) or not (0.0 < a.tolerance_deg <= 60.0):
         print("error: --target-engagement-deg must be in [1, 330] and --tolerance-deg in (0, 60]", file=sys.stderr)
+        return 2
+    if not 1 <= a.jobs <= 256:
+        print(f"error: --jobs {a.jobs}: allowed 1 to 256", file=sys.stderr)
         return 2
     try:
         load_design(a.design)
@@ -267,8 +327,14 @@ def main(argv=None) -> int:
         print(f"error: {a.design}: the layout search edits a complete design file; this one 'extends' "
               "another (give the base file instead)", file=sys.stderr)
         return 2
-    cands = search(a.design, a.target_engagement_deg, a.tolerance_deg)
+    t0 = time.perf_counter()
+    cands = search(a.design, a.target_engagement_deg, a.tolerance_deg, jobs=a.jobs)
     print(table(cands))
+    checked = sum(c.status == "ok" or c.status.startswith(("solids", "interferes")) for c in cands)
+    print(f"layout search: {len(cands)} layouts, {checked} with solids and interference checked "
+          f"(best first, until {SOLID_CHECKS} pass or {MAX_SOLID_CHECKS} are checked; the others, "
+          f"status 'window ok', have their solids deferred), "
+          f"wall time {time.perf_counter() - t0:.1f} s")
     best = next((c for c in cands if c.status == "ok"), None)
     if best is None:
         print("no layout meets every constraint; see the table", file=sys.stderr)

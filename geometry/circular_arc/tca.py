@@ -240,7 +240,12 @@ EXCESS_TERMS = ("pinion face", "gear face", "pinion depth", "gear depth")
 def excess_terms(gp, phi1, x0=None) -> dict:
     """{term: excess [m]} over each edge at pinion angles phi1 (see :func:`_face_excess`)."""
     x, _ = solve_contact(gp, np.atleast_1d(phi1), x0=x0, strict=False)
-    fc = _face_coords(gp, x)
+    return excess_on_path(gp, path_coordinates(gp, x))
+
+
+def excess_on_path(gp, fc) -> dict:
+    """{term: excess [m]} of contact points whose :func:`path_coordinates` are ``fc``, against
+    the faces and depths of ``gp`` (the same path measured against other face placements)."""
     (lo1, hi1), (lo2, hi2) = working_depth(gp)
     return dict(zip(EXCESS_TERMS, (
         np.abs(fc.face_coord_pinion - gp.face_centre1) - 0.5 * gp.face_width1,
@@ -260,7 +265,9 @@ class _FC:
     pass
 
 
-def _face_coords(gp, x):
+def path_coordinates(gp, x):
+    """Axial coordinates and radii [m] of the contact points of TCA solutions ``x`` (M, 5) about
+    each member's own axis (``face_coord_*``, ``radius_*``): what the window's edges are measured on."""
     r1, _ = pinion_drive_flank(gp, x[:, 0], x[:, 1])
     r2, _ = gear_drive_flank(gp, x[:, 2], x[:, 3])
     fc = _FC()
@@ -273,28 +280,22 @@ def face_coordinates(gp, phi1):
     """Axial face coordinates [m] of the contact point: (pinion along z, gear along k2), each
     measured from that member's face mid-plane (inside the face for |c| <= face width / 2)."""
     x, _ = solve_contact(gp, np.atleast_1d(np.asarray(phi1, float)), strict=False)
-    fc = _face_coords(gp, x)
+    fc = path_coordinates(gp, x)
     return fc.face_coord_pinion - gp.face_centre1, fc.face_coord_gear - gp.face_centre2
 
 
 @lru_cache(maxsize=64)
-def engagement_window(gp: GearPairGeometry, n_scan=181):
-    """(phi_in, phi_out) [rad]: pinion angles of meshing-in and meshing-out.
-
-    The contact point lies inside both faces and inside both teeth's working depth for
-    phi_in <= phi1 <= phi_out (pinion turning in +phi1).  Found by scanning the TCA over the pinion angles of the continuous contact-root
-    table (at most +-pi) and refining both ends with Brent's method (|error| < 1e-12 rad).
-
-    Raises
-    ------
-    GeometryError
-        If the contact never lies inside both faces, leaves them and comes back, or the window
-        is wider than the scanned range.
-    """
+def scan_angles(gp: GearPairGeometry, n_scan=181) -> np.ndarray:
+    """The pinion angles [rad] the engagement window is scanned on: the range of the continuous
+    contact-root table, at most +-pi (it does not depend on where the faces sit)."""
     _, ph = _contact_table(gp)
-    lo, hi = max(ph.min(), -math.pi), min(ph.max(), math.pi)
-    phis = np.linspace(lo, hi, n_scan)
-    ex = _face_excess(gp, phis)
+    return np.linspace(max(ph.min(), -math.pi), min(ph.max(), math.pi), n_scan)
+
+
+def window_on_scan(gp: GearPairGeometry, phis, ex) -> tuple:
+    """Indices (i0, i1) of the first and last scanned angle ``phis`` whose excess ``ex`` over the
+    teeth (:func:`_face_excess`) is <= 0; the :class:`GeometryError` of :func:`engagement_window`
+    where there is none, the window is not connected, or it reaches the scanned range's ends."""
     inside = ex <= 0
     if not inside.any():
         raise GeometryError(
@@ -308,10 +309,28 @@ def engagement_window(gp: GearPairGeometry, n_scan=181):
     if np.any(~inside[i0:i1 + 1]):
         raise GeometryError("the contact leaves the teeth and comes back: engagement window not simply "
                             "connected (check face_centre1/face_centre2, the face widths and the tooth depths)")
-    if i0 == 0 or i1 == n_scan - 1:
+    if i0 == 0 or i1 == len(phis) - 1:
         raise GeometryError(
-            f"engagement window wider than the scanned range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg: "
-            "faces too wide for this model (reduce face_width1/face_width2)")
+            f"engagement window wider than the scanned range [{math.degrees(phis[0]):.1f}, "
+            f"{math.degrees(phis[-1]):.1f}] deg: faces too wide for this model (reduce face_width1/face_width2)")
+    return int(i0), int(i1)
+
+
+def engagement_window(gp: GearPairGeometry, n_scan=181):
+    """(phi_in, phi_out) [rad]: pinion angles of meshing-in and meshing-out.
+
+    The contact point lies inside both faces and inside both teeth's working depth for
+    phi_in <= phi1 <= phi_out (pinion turning in +phi1).  Found by scanning the TCA over the pinion angles of the continuous contact-root
+    table (at most +-pi) and refining both ends with Brent's method (|error| < 1e-12 rad).
+
+    Raises
+    ------
+    GeometryError
+        If the contact never lies inside both faces, leaves them and comes back, or the window
+        is wider than the scanned range.
+    """
+    phis = scan_angles(gp, n_scan)
+    i0, i1 = window_on_scan(gp, phis, _face_excess(gp, phis))
     f = lambda p: float(_face_excess(gp, p)[0])
     a = brentq(f, phis[i0 - 1], phis[i0], xtol=1e-13)
     b = brentq(f, phis[i1], phis[i1 + 1], xtol=1e-13)
