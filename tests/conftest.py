@@ -5,19 +5,21 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
-from design.toml_edit import edit_toml  # noqa: F401  (the tests' variant writer)
-from geometry.circular_arc import interference
-from runner import cache as runner_cache, sources
-
-ROOT = Path(__file__).resolve().parent.parent
-PAPER = ROOT / "designs" / "paper.toml"
-
-# One BLAS thread in tests: the machines are small and shared.
+# One BLAS thread in tests: the machines are small and shared, and the fast tier runs a worker per
+# core (a BLAS of two threads per worker on two busy cores made dense solves 25 times slower).
+# Set before anything imports numpy: its BLAS reads these once, when it loads.
 SINGLE_THREAD = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
 for _k in SINGLE_THREAD:
     os.environ.setdefault(_k, "1")
+
+import pytest  # noqa: E402
+
+from design.toml_edit import edit_toml  # noqa: E402,F401  (the tests' variant writer)
+from geometry.circular_arc import interference  # noqa: E402
+from runner import cache as runner_cache, sources  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = ROOT / "designs" / "paper.toml"
 
 
 def write_variant(folder, changes=None, name="variant", text=None):
