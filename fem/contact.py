@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.linalg import cho_factor, cho_solve
 from scipy.spatial import cKDTree
 
 from . import near_field
@@ -255,24 +256,38 @@ def cell_average_matrix(n_cells: int, n_sub, weights: np.ndarray | None = None) 
 
 # ------------------------------------------------------ complementarity
 def _solve_active(C, g0, m, T, A):
+    """Forces lambda on the active set A and the approach theta: C_AA lambda_A = m_A theta - g0_A
+    with m_A . lambda_A = T.  C is a compliance (symmetric positive definite), so C_AA is
+    factorised once by Cholesky and theta follows from two solves with it (half the work of an
+    LU of the bordered system, which is the fallback should C_AA not be positive definite)."""
     nA = A.size
+    lam = np.zeros(g0.size)
+    try:
+        f = cho_factor(C[np.ix_(A, A)], check_finite=False)
+        x = cho_solve(f, np.column_stack([-g0[A], m[A]]), check_finite=False)
+        theta = (T - m[A] @ x[:, 0]) / (m[A] @ x[:, 1])
+        lam[A] = x[:, 0] + theta * x[:, 1]
+        return lam, float(theta)
+    except np.linalg.LinAlgError:
+        pass
     M = np.zeros((nA + 1, nA + 1))
     M[:nA, :nA] = C[np.ix_(A, A)]
     M[:nA, nA] = -m[A]
     M[nA, :nA] = m[A]
     rhs = np.concatenate([-g0[A], [T]])
     sol = np.linalg.solve(M, rhs)
-    lam = np.zeros(g0.size)
     lam[A] = sol[:nA]
     return lam, sol[nA]
 
 
 def solve_complementarity(C: np.ndarray, g0: np.ndarray, m: np.ndarray,
-                          T: float, max_iter: int = 60, tol: float | None = None):
+                          T: float, max_iter: int = 60, tol: float | None = None, active0=None):
     """Solve the unilateral contact problem with a load condition.
 
     Finds lambda >= 0 and theta with w = g0 - m theta + C lambda >= 0,
-    lambda . w = 0 and m . lambda = T (m > 0 on the candidates).
+    lambda . w = 0 and m . lambda = T (m > 0 on the candidates).  ``active0`` (bool, optional):
+    the active set to start from (e.g. the solution at a nearby load), else the first touching
+    point; the solution is the same (it is unique for a positive definite C), the iterations fewer.
 
     Returns
     -------
@@ -288,6 +303,8 @@ def solve_complementarity(C: np.ndarray, g0: np.ndarray, m: np.ndarray,
     ok = m > 0
     first = np.flatnonzero(ok)[np.argmin(g0[ok] / m[ok])]
     A = np.array([first])
+    if active0 is not None and np.any(np.asarray(active0, bool) & ok):
+        A = np.flatnonzero(np.asarray(active0, bool) & ok)
     seen = set()
     for it in range(1, max_iter + 1):
         lam, theta = _solve_active(C, g0, m, T, A)

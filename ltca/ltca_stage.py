@@ -137,8 +137,10 @@ def compute(design, inputs, ctx) -> LtcaResult:
         cut = np.concatenate([sets[p].coverage < 1.0 - 1e-9 for _, p in keep])
         outline = np.concatenate([sets[p].reach >= 1.0 for _, p in keep])
         cells_per_angle[i] = g.size
+        start = None                     # each solve starts from the last one's active set
         for f, fac in enumerate(factors):
-            sol = mesh_contact.solve_mesh(Cm, g, m, own, T * fac, min(kinematic))
+            sol = mesh_contact.solve_mesh(Cm, g, m, own, T * fac, min(kinematic), active0=start)
+            start = sol.active
             out["lte"][f, i], out["unloaded"][f, i] = sol.rotation_rad, sol.unloaded_rotation_rad
             out["compliance"][f, i], iters[f, i] = sol.compliance_rad_per_N_m, sol.iterations
             lam = sol.force_N
@@ -157,7 +159,8 @@ def compute(design, inputs, ctx) -> LtcaResult:
             if abs(fac - 1.0) < 1e-12:
                 _add_to_map(maps, pair, [sets[p] for _, p in keep], own, pres, lam, cut, i)
                 for name, Cv in (("independent", C_own), ("coupled", C_own + C_coup)):
-                    variants[name][i] = mesh_contact.solve_mesh(Cv, g, m, own, T * fac, min(kinematic)).rotation_rad
+                    variants[name][i] = mesh_contact.solve_mesh(Cv, g, m, own, T * fac, min(kinematic),
+                                                                active0=sol.active).rotation_rad
             bar.update(1)
     bar.close()
     timing = dict(cells_s=t_cells, coupling_s=t_coupling, solve_s=time.perf_counter() - t0 - t_cells - t_coupling)

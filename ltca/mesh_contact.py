@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import cho_factor, cho_solve
 
 from fem.contact import solve_complementarity
 
@@ -78,27 +79,34 @@ def assemble(blocks: dict, sizes) -> np.ndarray:
 
 
 def tangent_compliance(C, m, active) -> float:
-    """d theta / d T [rad/(N m)] of the contact problem with its active set held."""
+    """d theta / d T [rad/(N m)] of the contact problem with its active set held:
+    1 / (m_A . C_AA^-1 m_A), C_AA by Cholesky (a compliance: symmetric positive definite)."""
     A = np.flatnonzero(active)
-    n = A.size
-    M = np.zeros((n + 1, n + 1))
-    M[:n, :n] = C[np.ix_(A, A)]
-    M[:n, n] = -m[A]
-    M[n, :n] = m[A]
-    rhs = np.zeros(n + 1)
-    rhs[n] = 1.0
-    return float(np.linalg.solve(M, rhs)[n])
+    try:
+        x = cho_solve(cho_factor(C[np.ix_(A, A)], check_finite=False), m[A], check_finite=False)
+        return float(1.0 / (m[A] @ x))
+    except np.linalg.LinAlgError:            # not positive definite: the bordered system by LU
+        n = A.size
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n] = C[np.ix_(A, A)]
+        M[:n, n] = -m[A]
+        M[n, :n] = m[A]
+        rhs = np.zeros(n + 1)
+        rhs[n] = 1.0
+        return float(np.linalg.solve(M, rhs)[n])
 
 
 def solve_mesh(C, gap, lever_arm, pair_of_cell, torque: float, unloaded_rotation: float = 0.0,
-               max_iter: int = 200) -> MeshContact:
+               max_iter: int = 200, active0=None) -> MeshContact:
     """Solve the mesh at one pinion angle: cells of all pairs, compliance ``C`` (c, c) [m/N], total
     unloaded gaps ``gap`` [m] (modifications and errors included), lever arms [m], torque [N m];
-    ``unloaded_rotation`` [rad] is reported with the solution (the caller's kinematic TE)."""
+    ``unloaded_rotation`` [rad] is reported with the solution (the caller's kinematic TE);
+    ``active0`` the cells to start the active set from (a solution at another torque or body model
+    of the same angle: same result, fewer iterations)."""
     gap = np.asarray(gap, float)
     m = np.asarray(lever_arm, float)
     theta0 = float(unloaded_rotation)
-    lam, theta, active, it, _ = solve_complementarity(C, gap, m, torque, max_iter=max_iter)
+    lam, theta, active, it, _ = solve_complementarity(C, gap, m, torque, max_iter=max_iter, active0=active0)
     return MeshContact(rotation_rad=float(theta), unloaded_rotation_rad=theta0,
                        compliance_rad_per_N_m=tangent_compliance(C, m, active), force_N=lam,
                        pair_of_cell=np.asarray(pair_of_cell, int), active=np.asarray(active, bool),
