@@ -43,8 +43,7 @@ from design.errors import DesignError
 from design.loader import load_design
 from design.toml_edit import edit_toml
 
-from geometry.circular_arc import ellipse_edges, feasibility, interference, tca
-from geometry.circular_arc.pair_figure import member_sections
+from geometry.circular_arc import ellipse_edges, feasibility, interference, solids, tca
 from geometry.circular_arc.from_design import pair_geometry
 from geometry.errors import GeometryError
 
@@ -185,8 +184,9 @@ def check_solids(base_text, c: Candidate, folder, fillets=FILLETS) -> Candidate:
         vals = dict(c.values, fillet_radius_factor=f)
         d = _design(base_text, vals, folder)
         gp = pair_geometry(d)
-        try:
-            sections = member_sections(gp)
+        try:                           # sampled as the tca stage's interference check samples
+            sections = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE)
+                        for w in ("pinion", "gear")}
             c.tip_gear_mm = feasibility.check_gear_pointed(gp, sections["gear"]) * 1e3
         except GeometryError as exc:
             c.status = f"solids: {exc}"[:120]

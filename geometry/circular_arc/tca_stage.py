@@ -16,7 +16,7 @@ import numpy as np
 from design.errors import DesignError
 from runner.atomic import write_json
 
-from geometry.circular_arc import ellipse_edges, feasibility, interference, pair_figure, plots, tca
+from geometry.circular_arc import ellipse_edges, feasibility, interference, pair_figure, plots, solids, tca
 from geometry.columns import write_columns
 from geometry.circular_arc.from_design import pair_geometry
 from geometry.circular_arc.pair_geometry import GearPairGeometry
@@ -133,7 +133,10 @@ def compute(design, inputs, ctx):
     except GeometryError as exc:
         raise DesignError(design.path, [f"[gear] addendum_gear_factor = {design.gear.addendum_gear_factor:g}: {exc}"]) from None
     ctx.log("interference check: every pinion tooth against every gear tooth over one mesh period")
-    clearance = check_interference(design, gp, float(0.5 * (a + b)), sections)
+    # the check on its own, finer profile sampling: at the solids' 25 points per flank it read the
+    # working contact of HX1 at -88 um instead of about 0 (at 41: -0.07 um)
+    fine = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE) for w in ("pinion", "gear")}
+    clearance = check_interference(design, gp, float(0.5 * (a + b)), fine)
     cuts = ellipse_edges.ellipse_cuts(gp, cs, hz)
     fe_states = tca.contact_states(gp, fe_phi, strict=False)     # handed to the FE stage
     cuts_fe = ellipse_edges.ellipse_cuts(gp, fe_states, tca.hertz_along_path(fe_states, F, E, nu))
