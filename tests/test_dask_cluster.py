@@ -210,6 +210,7 @@ def test_an_unreachable_scheduler_is_one_clear_line(tmp_path):
     assert "cannot reach a Dask scheduler" in err and "dask scheduler" in err and "docs/cluster.md" in err
 
 
+@pytest.mark.slow   # a real Dask cluster (the unreachable-scheduler line stays in the fast tier)
 def test_workers_without_the_project_are_one_clear_line(tmp_path):
     design = write_variant(tmp_path, COARSE, name="cluster")
     preload = tmp_path / "hide_project.py"
@@ -219,6 +220,7 @@ def test_workers_without_the_project_are_one_clear_line(tmp_path):
     assert "cannot import the project" in err and "install the project in the workers' environment" in err
 
 
+@pytest.mark.slow   # a real Dask cluster (the unreachable-scheduler line stays in the fast tier)
 def test_a_scheduler_without_workers_is_one_clear_line(tmp_path):
     design = write_variant(tmp_path, COARSE, name="cluster")
     with dask_cluster(tmp_path / "dask", 0) as (address, _):

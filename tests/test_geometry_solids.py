@@ -227,7 +227,9 @@ def test_occ_drive_flank_on_analytic_surface(key, gmsh_session):
 HX2_GEAR_FACE_ENDS = "HX2 gear loft at the face ends: 20-26 um off its exact flanks (see the comment above)"
 
 
-@pytest.mark.parametrize("key", [pytest.param(k, marks=pytest.mark.xfail(strict=True, reason=HX2_GEAR_FACE_ENDS))
+# the HX2 gear's strict xfail runs in the slow tier (65 loft-check stations: 6-12 s)
+@pytest.mark.parametrize("key", [pytest.param(k, marks=[pytest.mark.xfail(strict=True, reason=HX2_GEAR_FACE_ENDS),
+                                                        pytest.mark.slow])
                                  if k == "hx2-gear" else k for k in CASES])
 def test_occ_flank_deviation_midway(key, gmsh_session):
     gp, which = _case(key)
