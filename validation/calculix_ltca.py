@@ -43,6 +43,7 @@ import argparse
 import json
 import math
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -130,7 +131,7 @@ def _solid_builder(pair, which, offsets):
     wider = InvoluteToothPair(pair.pair, pair.bore_radius[1], pair.bore_radius[2], max(2 * k + 1, 1))
 
     def build(gmsh):
-        vol = wider.tooth_solid(which)["volume"]
+        vol = wider.tooth_solid(which).volume_tag
         gmsh.model.addPhysicalGroup(3, [vol], name="body")
     return build
 
@@ -368,21 +369,25 @@ def build_case(pair, teeth_count: dict, pitch: float, phi: float, labels, psis, 
     return members, placements, contacts, sign
 
 
-def run_ccx(workdir, stem: str, timeout_s: float, threads: int = 1) -> float:
-    """Run ``ccx -i stem`` in ``workdir``; returns the wall time [s]. Raises on failure or timeout."""
+def run_ccx(workdir, stem: str, timeout_s: float, threads: int = 1) -> tuple[float, float]:
+    """Run ``ccx -i stem`` in ``workdir``; returns (wall time, CPU time) [s]. Raises on failure or
+    timeout. The CPU time is what the run costs; on a shared machine the wall time can be many
+    times it."""
     ccx = shutil.which("ccx")
     if ccx is None:
         raise RuntimeError("ccx not found: install CalculiX (apt-get install calculix-ccx)")
     env = {**os.environ, "OMP_NUM_THREADS": str(threads), "CCX_NPROC_EQUATION_SOLVER": str(threads)}
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), resource.getrusage(resource.RUSAGE_CHILDREN)
     with open(Path(workdir) / f"{stem}.log", "w") as log:
         proc = subprocess.run(["nice", "-n", "10", ccx, "-i", stem], cwd=workdir, timeout=timeout_s,
                               stdout=log, stderr=subprocess.STDOUT, env=env)
     dt = time.perf_counter() - t0
+    c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
     tail = (Path(workdir) / f"{stem}.log").read_text()[-2000:]
     if proc.returncode != 0 or "*ERROR" in tail or "Job finished" not in tail:
         raise RuntimeError(f"ccx failed on {Path(workdir) / stem}.inp (exit {proc.returncode}):\n{tail}")
-    return dt
+    return dt, cpu
 
 
 def solve_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a, torque_N_m, E, nu, workdir, stem,
@@ -396,7 +401,7 @@ def solve_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a, tor
     Path(workdir).mkdir(parents=True, exist_ok=True)
     names = write_deck(Path(workdir) / f"{stem}.inp", members, placements, contacts, sign * torque_N_m, E, nu,
                        penalty)
-    dt = run_ccx(workdir, stem, timeout_s, threads)
+    dt, cpu = run_ccx(workdir, stem, timeout_s, threads)
     dat = Path(workdir) / f"{stem}.dat"
     forces = read_pair_forces(dat)
     pair_torque = [sign * -forces[s][1][2] if s in forces else float("nan") for s, _ in names]
@@ -404,7 +409,7 @@ def solve_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a, tor
     return dict(rotation_rad=sign * read_rotation(dat), labels=[c.label for c in contacts],
                 pair_torque_N_m=pair_torque, pair_normal_force_N=pair_normal,
                 dofs=int(sum(m.n_dofs for m in members)), dofs_pinion=int(members[0].n_dofs),
-                dofs_gear=int(members[1].n_dofs), ccx_s=dt, mesh_s=t_mesh,
+                dofs_gear=int(members[1].n_dofs), ccx_s=dt, ccx_cpu_s=cpu, mesh_s=t_mesh,
                 teeth=dict(pinion=sorted(members[0].flank_facets), gear=sorted(members[1].flank_facets)),
                 min_sicn=float(min(m.quality.get("min_sicn", float("nan")) for m in members)))
 
@@ -457,10 +462,10 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
     E, nu = design.material.youngs_modulus_Pa, design.material.poisson_ratio
     z = {"pinion": design.gear.teeth_pinion, "gear": design.gear.teeth_gear}
     pitch = float(lt.pitch_rad)
-    ext = pair.contact_extent(pair.contact_states(psis), normal_force(T, lt.lever_arm_m), E, nu)
+    ext = pair.contact_extent(pair.contact_states(psis), normal_force(T, lt.lever_arm_m), E, nu).a_m
     phi = float(lt.phi_rad[i])
     tag = f"{design.name}_{i:03d}"
-    ccx_all = solve_case(pair, z, pitch, phi, labels, psis, sizes, ext["a"], T, E, nu, workdir, f"{tag}_all",
+    ccx_all = solve_case(pair, z, pitch, phi, labels, psis, sizes, ext, T, E, nu, workdir, f"{tag}_all",
                          timeout_s, threads)
     ours = float(lt.loaded_te_rad[d, i])
     rec = dict(design=design.name, index=i, phi_deg=math.degrees(phi), torque_N_m=T, labels=labels,
@@ -476,7 +481,7 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
         a = int(np.argmax(share))
         Tj = float(share[a]) * T
         alone = solve_case(pair, z, pitch, float(psis[a]) - labels[a] * pitch, [labels[a]], psis[a:a + 1], sizes,
-                           ext["a"][a:a + 1], Tj, E, nu, workdir, f"{tag}_single", timeout_s, threads,
+                           ext[a:a + 1], Tj, E, nu, workdir, f"{tag}_single", timeout_s, threads,
                            body_offsets=single_body_offsets(pair))
         ours_one = ours_single(design, pair, st, lt, float(psis[a]), Tj)
         rec["single"] = dict(label=labels[a], torque_N_m=Tj, rotation_ours_rad=ours_one,
@@ -565,7 +570,7 @@ def sizes_for(design, pair, args) -> MeshSizes:
     phi_fe = problem.fe_positions(design, pair)
     _, _, spec, ext, _ = problem.path_and_spec(design, pair, phi_fe)
     factor = design.mesh.contact_size_factor if args.factor is None else args.factor
-    return MeshSizes(h_contact=factor * float(np.min(ext["b"])),
+    return MeshSizes(h_contact=factor * float(np.min(ext.b_m)),
                      band=spec.band if args.band_mm is None else 1e-3 * args.band_mm,
                      h_max=spec.h_max if args.size_max_mm is None else 1e-3 * args.size_max_mm,
                      growth=spec.growth if args.growth is None else args.growth)
