@@ -59,8 +59,8 @@ from skfem import MeshTet2
 from design.errors import DesignError
 from design.loader import load_design
 from fem import problem
-from fem.mesh import PathSize, VolumeMesh, c3d10_connectivity, mesh_volume
-from fem.tooth_mesh import attach_contact_flank, densify
+from fem.mesh import VolumeMesh, c3d10_connectivity, mesh_volume
+from fem.tooth_mesh import attach_contact_flank, densify, project_to_flank
 from geometry import gear_types
 from geometry.circular_arc import multi_tooth
 from geometry.involute.fe_pair import InvoluteToothPair
@@ -76,6 +76,13 @@ ROOT = Path(__file__).resolve().parent.parent
 #: flank facets within this many Hertz semi-major axes (full design load) of a pair's contact
 #: point form its contact surfaces (the single-pair check: 2.5)
 SURFACE_RADIUS_FACTOR = 2.5
+#: element size along the narrow tooth-space bottoms as a multiple of the far-field size, and its
+#: growth away from them (ltca/coupling.py refines its bodies there for the same reason)
+NARROW_FACTOR, NARROW_GRADING = 0.3, 0.5
+#: unloaded teeth beyond the outer loaded ones in the all-pairs bodies (:func:`widened`)
+SPARE_TEETH = 1
+#: the overlap [m] of the first pair to close at CalculiX's start with relieved flanks (:func:`start_rotation`)
+START_OVERCLOSURE_M = 0.5e-6
 #: loft sections of the circular-arc multi-tooth solid (the stiffness stage's one-tooth solid: 33)
 N_SECTIONS = 33
 
@@ -99,15 +106,53 @@ class MemberMesh:
     quality: dict
 
 
-class PointsSize(PathSize):
-    """The size field of :class:`fem.mesh.PathSize` about a cloud of points (the contact paths of
-    several teeth, each already densified), without the segments a single polyline through all
-    of them would add between the teeth."""
+class PointsSize:
+    """Element size [m] about clouds of points: ``h_contact`` within ``r_inner`` of the contact
+    paths of several teeth (each already densified), growing at ``grading`` to ``h_max``, as
+    :class:`fem.mesh.PathSize` but without the segments a single polyline through all of them
+    would add between the teeth; and, once :meth:`refine` has them, ``NARROW_FACTOR h_max`` along
+    the body's narrow features (the circular-arc tooth spaces closing in a V), where gmsh's
+    surface mesh crosses itself at a coarse size (as the LTCA's coupling bodies, ltca/coupling.py)."""
 
     def __init__(self, points, h_contact, h_max, r_inner, grading):
-        self.points = np.asarray(points, float)
         self.h_contact, self.h_max, self.r_inner, self.grading = h_contact, h_max, r_inner, grading
-        self._tree = cKDTree(self.points)
+        self.parts = [(np.asarray(points, float), h_contact, r_inner, grading)]
+
+    def refine(self, lines):
+        """Add the narrow features' polylines (body frame [m])."""
+        h = max(NARROW_FACTOR * self.h_max, self.h_contact)
+        lines = [np.asarray(L, float) for L in lines if len(L) > 1]
+        if lines:
+            self.parts.append((np.vstack([densify(L, 0.5 * h) for L in lines]), h, h, NARROW_GRADING))
+
+    def __call__(self, x, y, z):
+        sizes = []
+        for P, h0, r, g in self.parts:
+            d, _ = cKDTree(P).query((x, y, z))
+            sizes.append(min(self.h_max, h0 + g * max(0.0, d - r)))
+        return min(sizes)
+
+    def add_gmsh_fields(self, gmsh) -> int:
+        """Distance + Threshold per part, their Min as the background field (read by mesh_volume)."""
+        occ, f = gmsh.model.occ, gmsh.model.mesh.field
+        tags = []
+        for P, h0, r, g in self.parts:
+            pts = [occ.addPoint(*p) for p in P]
+            occ.synchronize()
+            dist = f.add("Distance")
+            f.setNumbers(dist, "PointsList", pts)
+            thr = f.add("Threshold")
+            f.setNumber(thr, "InField", dist)
+            for key, value in (("SizeMin", h0), ("SizeMax", self.h_max), ("DistMin", r),
+                               ("DistMax", r + (self.h_max - h0) / g)):
+                f.setNumber(thr, key, value)
+            tags.append(thr)
+        tag = tags[0]
+        if len(tags) > 1:
+            tag = f.add("Min")
+            f.setNumbers(tag, "FieldsList", tags)
+        f.setAsBackgroundMesh(tag)
+        return tag
 
 
 def local_path(pair, which: str, psi: float, path_points, reach: float) -> np.ndarray:
@@ -120,11 +165,13 @@ def local_path(pair, which: str, psi: float, path_points, reach: float) -> np.nd
     return np.vstack([here, path_points[d < reach]])
 
 
-def _solid_builder(pair, which, offsets):
-    """``build(gmsh)`` of the member with the teeth at ``offsets`` (pitches)."""
+def _solid_builder(pair, which, offsets, size: PointsSize):
+    """``build(gmsh)`` of the member with the teeth at ``offsets`` (pitches); the circular-arc
+    member's narrow tooth-space bottoms go to ``size`` (read by mesh_volume after the build)."""
     if pair.gear_type == "circular-arc":
         def build(gmsh):
-            vol = multi_tooth.multi_tooth_solid(pair.gp, which, offsets, n_sections=N_SECTIONS)
+            vol, narrow = multi_tooth.multi_tooth_solid(pair.gp, which, offsets, n_sections=N_SECTIONS)
+            size.refine(narrow)
             gmsh.model.addPhysicalGroup(3, [vol], name="body")
         return build
     k = max(abs(int(d)) for d in offsets)
@@ -137,22 +184,32 @@ def _solid_builder(pair, which, offsets):
 
 
 def member_mesh(pair, which: str, body_offsets, teeth: dict, h_contact: float, band: float, h_max: float,
-                growth: float) -> MemberMesh:
+                growth: float, mod=None) -> MemberMesh:
     """Mesh one member carrying the teeth at ``body_offsets`` (pitches), of which ``teeth`` =
     {offset d: (body-frame angle [rad], local contact path of the reference tooth (n, 3))} are
     loaded: refined along every such path turned onto its tooth, each loaded tooth's drive flank
-    projected onto the analytic flank in the tooth's own frame."""
+    projected onto the analytic flank in the tooth's own frame and, with the design's
+    [modification] ``mod`` set, moved into the tooth by the material it removes there
+    (:func:`ltca.modifications.removal`, the LTCA's own gap of a modification)."""
     clouds = [densify(P, 0.25 * h_contact) @ rz(a).T for a, P in teeth.values() if len(P)]
     size = PointsSize(np.vstack(clouds), h_contact, h_max, band, growth)
-    vm = mesh_volume(_solid_builder(pair, which, sorted(body_offsets)), size, order=2, high_order_optimize=2)
     flank = {}
-    for d, (a, P) in teeth.items():
-        if not len(P):
-            continue
-        turned = VolumeMesh(mesh=MeshTet2(rz(-a) @ vm.mesh.doflocs, vm.mesh.t))
-        attach_contact_flank(pair, which, turned, P, band + 2 * h_max)
-        vm.mesh = MeshTet2(rz(a) @ turned.mesh.doflocs, vm.mesh.t)
-        flank[d] = turned.facets["contact_flank"]
+
+    def post(vm):
+        """Each loaded tooth's drive flank onto the analytic flank, in the tooth's own frame (run by
+        mesh_volume before its P2 validity repair, which keeps the facet numbering)."""
+        for d, (a, P) in teeth.items():
+            if not len(P):
+                continue
+            turned = VolumeMesh(mesh=MeshTet2(rz(-a) @ vm.mesh.doflocs, vm.mesh.t))
+            attach_contact_flank(pair, which, turned, P, band + 2 * h_max)
+            if mod is not None and modifications.is_set(mod):
+                relieve(pair, which, turned, mod)
+            vm.mesh = MeshTet2(rz(a) @ turned.mesh.doflocs, vm.mesh.t)
+            flank[d] = turned.facets["contact_flank"]
+        return {f"contact_flank_facets_{d}": int(f.size) for d, f in flank.items()}
+
+    vm = mesh_volume(_solid_builder(pair, which, sorted(body_offsets), size), size, order=2, post=post)
     X = vm.mesh.doflocs
     r_in = pair.member_size(which)[0]
     clamped = np.flatnonzero(np.abs(np.hypot(X[0], X[1]) - r_in) < 1e-3 * h_contact + 1e-7)
@@ -160,6 +217,20 @@ def member_mesh(pair, which: str, body_offsets, teeth: dict, h_contact: float, b
         raise RuntimeError(f"{which}: no node on the clamped radius {r_in:.6g} m")
     return MemberMesh(which=which, mesh=vm.mesh, flank_facets=flank, clamped_nodes=clamped, n_dofs=vm.n_dofs,
                       quality=dict(vm.quality))
+
+
+def relieve(pair, which: str, vm: VolumeMesh, mod) -> float:
+    """Move the nodes of ``vm.nodes['contact_flank']`` (on the analytic flank, tooth frame) along the
+    inward normal by the modification's removal at their flank coordinates; returns the largest
+    move [m]."""
+    nodes = vm.nodes["contact_flank"]
+    X = vm.mesh.doflocs.copy()
+    _, normal, _, _, _ = project_to_flank(pair, which, X[:, nodes])
+    prof, face = pair.flank_coordinates(which, X[:, nodes].T)
+    depth = modifications.removal(prof, face, pair.flank_extent(which), mod, which)
+    X[:, nodes] -= depth * normal
+    vm.mesh = MeshTet2(X, vm.mesh.t)
+    return float(np.max(depth, initial=0.0))
 
 
 def tooth_offsets(pair, labels, centre: int, pitch: float, teeth: dict) -> dict:
@@ -260,7 +331,7 @@ def write_deck(path, members, placements, contacts, torque_N_m, E, nu, penalty_M
     for slave, master in names:
         lines += ["*CONTACT PAIR, INTERACTION=FRICTIONLESS, TYPE=SURFACE TO SURFACE", f"{slave}, {master}"]
     lines += [f"*RIGID BODY, NSET=NBORE, REF NODE={ref}, ROT NODE={rot}",
-              "*STEP, NLGEOM=NO, INC=200", "*STATIC", "0.25, 1.0, 1e-5, 0.5",
+              "*STEP, NLGEOM=NO, INC=200", "*STATIC", "1.0, 1.0, 1e-5, 1.0",
               "*BOUNDARY", "NCLAMP, 1, 3, 0.0", f"{ref}, 1, 3, 0.0", f"{rot}, 1, 2, 0.0",
               "*CLOAD", f"{rot}, 3, {torque_N_m * 1e3:.9e}",
               "*NODE PRINT, NSET=NROT", "U"]
@@ -332,13 +403,28 @@ class MeshSizes:
     growth: float
 
 
+def widened(teeth, gear_type: str) -> list:
+    """The tooth offsets a member's body carries in the all-pairs model: the loaded ones and
+    :data:`SPARE_TEETH` unloaded teeth beyond each outer one (an outer loaded tooth is then not
+    on the sector's free side, which our LTCA's bodies do not have: neighbour support,
+    ltca/coupling.py); an involute ring sector is symmetric about the modelled tooth."""
+    lo, hi = min(teeth) - SPARE_TEETH, max(teeth) + SPARE_TEETH
+    if gear_type != "circular-arc":
+        k = max(-lo, hi)
+        lo, hi = -k, k
+    return list(range(lo, hi + 1))
+
+
 def build_case(pair, teeth_count: dict, pitch: float, phi: float, labels, psis, sizes: MeshSizes,
-               extent_a, body_offsets=None):
+               extent_a, body_offsets=None, mod=None, start_rad: float = 0.0):
     """Meshes, placements and contact surfaces of the pairs ``labels`` (their reference-pair
     angles ``psis``) with the pinion at ``phi`` [rad], in bodies placed at ``phi + j_c p``
     (``j_c`` the middle label). ``body_offsets``: {member: tooth offsets the bodies carry}
     (default: the loaded teeth; the involute ring gets the odd count that covers them).
-    ``extent_a``: each pair's Hertz semi-major axis (line half-length) at the full design load [m]."""
+    ``extent_a``: each pair's Hertz semi-major axis (line half-length) at the full design load [m].
+    ``mod``: the design's [modification], cut into the loaded flanks. ``start_rad``: the pinion is
+    placed this much beyond the rigid-ratio angle in the closing sense (relieved flanks leave every
+    pair open there, and CalculiX's pinion would have no stiffness at the start)."""
     labels = [int(j) for j in labels]
     centre = labels[len(labels) // 2]
     offsets = tooth_offsets(pair, labels, centre, pitch, teeth_count)
@@ -358,14 +444,17 @@ def build_case(pair, teeth_count: dict, pitch: float, phi: float, labels, psis, 
             if np.linalg.norm(moved - states.point[a_pair]) > 1e-7:
                 raise RuntimeError(f"pair {j}: the {which} tooth placed at offset {d} misses the pair's contact point "
                                    f"by {np.linalg.norm(moved - states.point[a_pair]):.3g} m")
-        body = (body_offsets or {}).get(which, sorted(teeth))
-        members.append(member_mesh(pair, which, body, teeth, sizes.h_contact, sizes.band, sizes.h_max, sizes.growth))
+        body = (body_offsets or {}).get(which, widened(teeth, pair.gear_type))
+        members.append(member_mesh(pair, which, body, teeth, sizes.h_contact, sizes.band, sizes.h_max, sizes.growth,
+                                   mod))
     contacts = [ContactSpec(label=j, offset_pinion=offsets["pinion"][j][0], offset_gear=offsets["gear"][j][0],
                             point_pinion_m=rz(offsets["pinion"][j][1]) @ states.point_pinion[a],
                             point_gear_m=rz(offsets["gear"][j][1]) @ states.point_gear[a],
                             radius_m=SURFACE_RADIUS_FACTOR * float(extent_a[a]))
                 for a, j in enumerate(labels)]
     sign = float(np.sign(np.nanmean(states.lever_arm1)))
+    (R1, t1), gear_place = placements
+    placements = ((rz(sign * start_rad) @ R1, t1), gear_place)
     return members, placements, contacts, sign
 
 
@@ -391,12 +480,13 @@ def run_ccx(workdir, stem: str, timeout_s: float, threads: int = 1) -> tuple[flo
 
 
 def solve_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a, torque_N_m, E, nu, workdir, stem,
-               timeout_s, threads=1, body_offsets=None, penalty=1e8) -> dict:
-    """Mesh, write, run and read one CalculiX case: the rotation [rad] (positive closing the
-    contacts, as the LTCA's), each pair's contact force and torque, DOFs and times."""
+               timeout_s, threads=1, body_offsets=None, penalty=1e8, mod=None, start_rad=0.0) -> dict:
+    """Mesh, write, run and read one CalculiX case: the rotation [rad] from the rigid-ratio angle
+    (``start_rad`` + CalculiX's; positive closing the contacts, as the LTCA's), each pair's
+    contact force and torque, DOFs and times."""
     t0 = time.perf_counter()
     members, placements, contacts, sign = build_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a,
-                                                     body_offsets)
+                                                     body_offsets, mod, start_rad)
     t_mesh = time.perf_counter() - t0
     Path(workdir).mkdir(parents=True, exist_ok=True)
     names = write_deck(Path(workdir) / f"{stem}.inp", members, placements, contacts, sign * torque_N_m, E, nu,
@@ -406,7 +496,8 @@ def solve_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a, tor
     forces = read_pair_forces(dat)
     pair_torque = [sign * -forces[s][1][2] if s in forces else float("nan") for s, _ in names]
     pair_normal = [abs(forces[s][3]) if s in forces else float("nan") for s, _ in names]
-    return dict(rotation_rad=sign * read_rotation(dat), labels=[c.label for c in contacts],
+    return dict(rotation_rad=start_rad + sign * read_rotation(dat), start_rad=start_rad,
+                labels=[c.label for c in contacts],
                 pair_torque_N_m=pair_torque, pair_normal_force_N=pair_normal,
                 dofs=int(sum(m.n_dofs for m in members)), dofs_pinion=int(members[0].n_dofs),
                 dofs_gear=int(members[1].n_dofs), ccx_s=dt, ccx_cpu_s=cpu, mesh_s=t_mesh,
@@ -424,18 +515,31 @@ def stage_results(design, cache_dir, results_dir, jobs: int = 1) -> dict:
     return {st.name: cache.load(st.name, keys[st.name]) for st in stages}
 
 
-def ours_single(design, pair, st, lt, psi: float, torque_N_m: float) -> float:
+def ours_single(design, pair, st, lt, psi: float, torque_N_m: float) -> tuple[float, float]:
     """The LTCA's rotation [rad] with the pair at reference angle ``psi`` alone under ``torque_N_m``:
     its own block (the stiffness stage's bodies, cells and near field, ltca.cells, as the stage
-    builds them) without coupling or support."""
+    builds them) without coupling or support, the design's modification in its gaps as the stage
+    has it; and the pair's unloaded rotation (its kinematic TE) [rad]."""
     E, nu = design.material.youngs_modulus_Pa, design.material.poisson_ratio
     force = normal_force(float(np.max(lt.torque_N_m)), lt.lever_arm_m)
     states = pair.contact_states(np.array([psi]))
     beyond = problem.reach(pair, states, force, E, nu)
     cs = cells.cell_set(pair, float(psi), states, st.surfaces, st.candidate_radius_m, float(beyond[0]), force, E, nu,
                         st.grid_spacing_m, design.fe.near_field)
-    sol = mesh_contact.solve_mesh(cs.compliance_m_per_N, cs.gap_m, cs.lever_arm_m, np.zeros(cs.n, int), torque_N_m)
-    return float(sol.rotation_rad)
+    mod = design.modification
+    theta0 = modifications.contact_point_gap(pair, cs, mod) / abs(cs.lever_arm_contact_m)
+    sol = mesh_contact.solve_mesh(cs.compliance_m_per_N, cs.gap_m + modifications.cell_gap(pair, cs, mod),
+                                  cs.lever_arm_m, np.zeros(cs.n, int), torque_N_m, theta0)
+    return float(sol.rotation_rad), float(theta0)
+
+
+def start_rotation(theta0: float, lever_arm_m: float) -> float:
+    """Where CalculiX's pinion starts [rad] beyond the rigid-ratio angle: 0 for conjugate flanks
+    (every pair touches there), else the LTCA's kinematic TE ``theta0`` and
+    :data:`START_OVERCLOSURE_M` more along the line of action, so that a pair overlaps at the
+    start (its rotation is otherwise a zero-stiffness mode); the overlap is part of the rotation
+    read, not an error."""
+    return 0.0 if theta0 <= 0.0 else theta0 + START_OVERCLOSURE_M / lever_arm_m
 
 
 def spread_indices(n: int, k: int) -> list:
@@ -465,14 +569,24 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
     ext = pair.contact_extent(pair.contact_states(psis), normal_force(T, lt.lever_arm_m), E, nu).a_m
     phi = float(lt.phi_rad[i])
     tag = f"{design.name}_{i:03d}"
+    mod = design.modification if modifications.is_set(design.modification) else None
+    theta0 = float(lt.unloaded_te_rad[i])
     ccx_all = solve_case(pair, z, pitch, phi, labels, psis, sizes, ext, T, E, nu, workdir, f"{tag}_all",
-                         timeout_s, threads)
+                         timeout_s, threads, mod=mod, start_rad=start_rotation(theta0, lt.lever_arm_m))
     ours = float(lt.loaded_te_rad[d, i])
+    li = res_indep["ltca"]
+    if [int(j) for j in li.pair_label[i, :n]] != labels:
+        raise RuntimeError(f"angle {i}: the LTCA with and without coupling has other pairs in contact")
+    indep = float(li.loaded_te_rad[d, i])
     rec = dict(design=design.name, index=i, phi_deg=math.degrees(phi), torque_N_m=T, labels=labels,
                pairs_loaded_ours=int(np.sum(share > 1e-6)), share_ours=[float(s) for s in share],
-               rotation_ours_rad=ours, rotation_ours_independent_rad=float(res_indep["ltca"].loaded_te_rad[d, i]),
-               rotation_ccx_rad=ccx_all["rotation_rad"], ccx=ccx_all,
-               difference=ccx_all["rotation_rad"] / ours - 1.0,
+               share_ours_independent=[float(s) for s in li.pair_torque_share[d, i, :n]],
+               force_ours_N=[float(f) for f in lt.pair_force_N[d, i, :n]],
+               force_ours_independent_N=[float(f) for f in li.pair_force_N[d, i, :n]],
+               rotation_ours_rad=ours, rotation_ours_independent_rad=indep,
+               rotation_ccx_rad=ccx_all["rotation_rad"], ccx=ccx_all, rotation_unloaded_rad=theta0,
+               difference=(ccx_all["rotation_rad"] - theta0) / (ours - theta0) - 1.0,
+               difference_independent=(ccx_all["rotation_rad"] - theta0) / (indep - theta0) - 1.0,
                sizes=dict(h_contact_m=sizes.h_contact, band_m=sizes.band, h_max_m=sizes.h_max, growth=sizes.growth))
     tq = np.asarray(ccx_all["pair_torque_N_m"])
     rec["share_ccx"] = [float(v) for v in tq / np.nansum(tq)]
@@ -480,13 +594,14 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
     if single:
         a = int(np.argmax(share))
         Tj = float(share[a]) * T
+        ours_one, theta0_one = ours_single(design, pair, st, lt, float(psis[a]), Tj)
         alone = solve_case(pair, z, pitch, float(psis[a]) - labels[a] * pitch, [labels[a]], psis[a:a + 1], sizes,
                            ext[a:a + 1], Tj, E, nu, workdir, f"{tag}_single", timeout_s, threads,
-                           body_offsets=single_body_offsets(pair))
-        ours_one = ours_single(design, pair, st, lt, float(psis[a]), Tj)
+                           body_offsets=single_body_offsets(pair), mod=mod,
+                           start_rad=start_rotation(theta0_one, lt.lever_arm_m))
         rec["single"] = dict(label=labels[a], torque_N_m=Tj, rotation_ours_rad=ours_one,
-                             rotation_ccx_rad=alone["rotation_rad"], ccx=alone,
-                             difference=alone["rotation_rad"] / ours_one - 1.0)
+                             rotation_unloaded_rad=theta0_one, rotation_ccx_rad=alone["rotation_rad"], ccx=alone,
+                             difference=(alone["rotation_rad"] - theta0_one) / (ours_one - theta0_one) - 1.0)
     return rec
 
 
@@ -495,58 +610,91 @@ def _pct(x) -> str:
     return f"{100 * x:+.2f} %"
 
 
+def _list(values, fmt="{:.0f}") -> str:
+    return " / ".join(fmt.format(v) for v in values)
+
+
+#: the criterion of issue 19, item 6: CalculiX's pinion rotation within this of ours
+TOLERANCE = 0.02
+
+
+def _verdict(recs, key) -> str:
+    worst = max(recs, key=lambda r: abs(r[key]))
+    ok = all(abs(r[key]) <= TOLERANCE for r in recs)
+    return (f"{'within' if ok else 'NOT within'} {100 * TOLERANCE:.0f} % at every angle (largest difference "
+            f"{_pct(worst[key])} at {worst['phi_deg']:.3f} deg)")
+
+
 def report(records_dir) -> str:
-    """results/validation/ltca_calculix.md from every design's records (``<design>.json``)."""
+    """results/validation/calculix_ltca.md from every design's records (``<design>.json``)."""
     recs = []
     for f in sorted(Path(records_dir).glob("*.json")):
         recs += json.loads(f.read_text())["angles"]
     head = ["# CalculiX against the loaded tooth contact analysis (issue 19, item 6)", "",
             "Each row: the whole mesh at one pinion angle under the design torque, every pair on the LTCA's "
             "lattice at that angle in contact at once in one CalculiX 2.20 model (curved C3D10, multi-tooth "
-            "bodies, torque on the pinion hub, rotation read), against the LTCA's loaded transmission error "
-            "(`ltca` stage, `LtcaResult.loaded_te_rad`). Model and method: the docstring of "
-            "validation/calculix_ltca.py. Commands: `python -m validation.calculix_ltca designs/<design>.toml "
-            "--angles 2` (records in results/validation/ltca_calculix/).", "",
-            "| design | pinion angle [deg] | pairs in contact (ours / CalculiX) | torque [N m] | our rotation [urad] "
-            "| CalculiX rotation [urad] | difference | CalculiX DOFs | CalculiX run time [s] |",
-            "|---|---|---|---|---|---|---|---|---|"]
-    rows = [f"| {r['design']} | {r['phi_deg']:.3f} | {r['pairs_loaded_ours']} / {r['pairs_loaded_ccx']} "
-            f"| {r['torque_N_m']:.1f} | {1e6 * r['rotation_ours_rad']:.3f} | {1e6 * r['rotation_ccx_rad']:.3f} "
-            f"| {_pct(r['difference'])} | {r['ccx']['dofs']} | {r['ccx']['ccx_s']:.0f} |" for r in recs]
+            "bodies, frictionless surface-to-surface penalty contact, torque on the pinion hub, pinion rotation "
+            "read), against the LTCA's loaded transmission error at the same angle (`ltca` stage, "
+            "`LtcaResult.loaded_te_rad`): 'coupled' is the design as it is (tooth-to-tooth coupling and "
+            "neighbour support, ltca/coupling.py), 'independent' the same design with `[ltca] coupling_teeth = 0`, "
+            "`neighbour_support = false`. Forces: each pair's normal force, in the order of the pair labels "
+            "(the pair that entered the mesh first is the lowest label). Model and method: the docstring of "
+            "validation/calculix_ltca.py. Command: `python -m validation.calculix_ltca designs/<design>.toml "
+            "--angles 2` (records in results/validation/calculix_ltca/).", "",
+            "| design | pinion angle [deg] | pairs | CalculiX rotation [urad] | ours coupled [urad] "
+            "| ours independent [urad] | CalculiX / coupled | CalculiX / independent | pair forces CalculiX [N] "
+            "| pair forces coupled [N] | pair forces independent [N] | CalculiX DOFs | CalculiX wall (CPU) [s] |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    rows = [f"| {r['design']} | {r['phi_deg']:.3f} | {_list(r['labels'], '{:d}')} "
+            f"| {1e6 * r['rotation_ccx_rad']:.3f} | {1e6 * r['rotation_ours_rad']:.3f} "
+            f"| {1e6 * r['rotation_ours_independent_rad']:.3f} | {1 + r['difference']:.4f} "
+            f"| {1 + r['difference_independent']:.4f} | {_list(r['ccx']['pair_normal_force_N'])} "
+            f"| {_list(r['force_ours_N'])} | {_list(r['force_ours_independent_N'])} | {r['ccx']['dofs']} "
+            f"| {r['ccx']['ccx_s']:.0f} ({r['ccx']['ccx_cpu_s']:.0f}) |" for r in recs]
+    verdict = ["", "## Against the criterion (CalculiX rotation within 2 % of ours)", ""]
+    for name in dict.fromkeys(r["design"] for r in recs):
+        sub = [r for r in recs if r["design"] == name]
+        verdict.append(f"- {name}, {len(sub)} angles: coupled {_verdict(sub, 'difference')}; independent teeth "
+                       f"{_verdict(sub, 'difference_independent')}.")
     split = ["", "## Where a difference comes from", "",
-             "One pair alone (the one the LTCA loads most, at the torque it carries there) on the stiffness "
-             "stage's bodies (one-tooth sector / the involute ring), meshed by the same rules, against the LTCA's "
-             "own block for that pair (the stiffness stage's FE, no coupling): CalculiX's mesh and formulation error "
-             "at that load. 'Independent' is the LTCA with `[ltca] coupling_teeth = 0, neighbour_support = false`: "
-             "what the tooth-to-tooth coupling and neighbour support add to our rotation.", "",
-             "| design | pinion angle [deg] | pair alone: torque [N m] | ours [urad] | CalculiX [urad] | difference "
-             "| all pairs: difference | all pairs less pair alone | coupling + support in ours | load shares ours "
-             "| load shares CalculiX |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "One pair alone (the one the LTCA loads most at that angle, at the torque it carries there) on the "
+             "stiffness stage's bodies (one-tooth sector / the involute ring of `teeth_in_model`), meshed by the "
+             "same rules, against the LTCA's own block for that pair (the stiffness stage's FE, no coupling): "
+             "CalculiX's mesh and formulation error at that load. 'All pairs over pair alone' divides it out of "
+             "the all-pairs ratio: what is left is how CalculiX's tooth-to-tooth interaction differs from ours.", "",
+             "| design | pinion angle [deg] | pair alone: label, torque [N m] | ours [urad] | CalculiX [urad] "
+             "| CalculiX / ours, pair alone | all pairs over pair alone: coupled | all pairs over pair alone: "
+             "independent | coupled / independent in ours | torque shares CalculiX | shares coupled "
+             "| shares independent |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in recs:
         s = r.get("single")
-        coupled = r["rotation_ours_rad"] / r["rotation_ours_independent_rad"] - 1.0
-        shares = lambda v: " / ".join(f"{x:.3f}" for x in v)   # noqa: E731
-        if s:
-            rest = (1 + r["difference"]) / (1 + s["difference"]) - 1.0
-            split.append(f"| {r['design']} | {r['phi_deg']:.3f} | {s['torque_N_m']:.2f} | "
-                         f"{1e6 * s['rotation_ours_rad']:.3f} | {1e6 * s['rotation_ccx_rad']:.3f} | "
-                         f"{_pct(s['difference'])} | {_pct(r['difference'])} | {_pct(rest)} | {_pct(coupled)} | "
-                         f"{shares(r['share_ours'])} | {shares(r['share_ccx'])} |")
+        if not s:
+            continue
+        split.append(f"| {r['design']} | {r['phi_deg']:.3f} | {s['label']}, {s['torque_N_m']:.2f} | "
+                     f"{1e6 * s['rotation_ours_rad']:.3f} | {1e6 * s['rotation_ccx_rad']:.3f} | "
+                     f"{1 + s['difference']:.4f} | {(1 + r['difference']) / (1 + s['difference']):.4f} | "
+                     f"{(1 + r['difference_independent']) / (1 + s['difference']):.4f} | "
+                     f"{r['rotation_ours_rad'] / r['rotation_ours_independent_rad']:.4f} | "
+                     f"{_list(r['share_ccx'], '{:.3f}')} | {_list(r['share_ours'], '{:.3f}')} | "
+                     f"{_list(r['share_ours_independent'], '{:.3f}')} |")
     sizes = ["", "## Meshes", "",
              "| design | pinion angle [deg] | h on the paths [mm] | band [mm] | far field [mm] | growth | DOFs "
-             "pinion + gear (all pairs) | min SICN | DOFs (pair alone) | run time pair alone [s] |",
+             "pinion + gear (all pairs) | min SICN | DOFs (pair alone) | wall (CPU) pair alone [s] |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in recs:
         z, c, s = r["sizes"], r["ccx"], r.get("single", {}).get("ccx", {})
+        times = f"{s['ccx_s']:.0f} ({s['ccx_cpu_s']:.0f})" if s else ""
         sizes.append(f"| {r['design']} | {r['phi_deg']:.3f} | {1e3 * z['h_contact_m']:.3f} | {1e3 * z['band_m']:.2f} "
                      f"| {1e3 * z['h_max_m']:.2f} | {z['growth']} | {c['dofs_pinion']} + {c['dofs_gear']} | "
-                     f"{c['min_sicn']:.3f} | {s.get('dofs', '')} | {s.get('ccx_s', float('nan')):.0f} |")
-    return "\n".join(head + rows + split + sizes) + "\n"
+                     f"{c['min_sicn']:.3f} | {s.get('dofs', '')} | {times} |")
+    return "\n".join(head + rows + verdict + split + sizes) + "\n"
 
 
 def parse_args(argv):
     p = argparse.ArgumentParser(prog="python -m validation.calculix_ltca", description=__doc__.split("\n\n")[0])
     p.add_argument("design", help="design file (TOML)")
+    p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                   help="change one design value (repeatable), for our LTCA and the CalculiX model alike")
     p.add_argument("--angles", type=int, default=2, help="angles spread over the mesh period (default 2)")
     p.add_argument("--index", type=int, nargs="*", help="LTCA angle indices instead of --angles")
     p.add_argument("--factor", type=float, help="element size on the contact paths as a multiple of the smallest "
@@ -561,7 +709,7 @@ def parse_args(argv):
     p.add_argument("--cache-dir", default=str(ROOT / ".cache"))
     p.add_argument("--results-dir", default=str(ROOT / "results"))
     p.add_argument("--workdir", default=None, help="where the decks go (default: a temporary folder)")
-    p.add_argument("--out", default=str(ROOT / "results" / "validation"), help="where ltca_calculix.md goes")
+    p.add_argument("--out", default=str(ROOT / "results" / "validation"), help="where calculix_ltca.md goes")
     return p.parse_args(argv)
 
 
@@ -579,11 +727,11 @@ def sizes_for(design, pair, args) -> MeshSizes:
 def main(argv=None) -> int:
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
-        design = load_design(args.design)
-        indep = load_design(args.design, ("ltca.coupling_teeth=0", "ltca.neighbour_support=false"))
-        if modifications.is_set(design.modification) or tooth_errors.is_set(design.errors):
-            raise DesignError(design.path, ["[modification] / [errors]: the CalculiX model has the unmodified "
-                                            "flanks; allowed: none set"])
+        design = load_design(args.design, args.set)
+        indep = load_design(args.design, [*args.set, "ltca.coupling_teeth=0", "ltca.neighbour_support=false"])
+        if tooth_errors.is_set(design.errors):
+            raise DesignError(design.path, ["[errors]: the CalculiX model has every tooth nominal; allowed: none "
+                                            "set"])
         for name, v in (("--angles", args.angles), ("--threads", args.threads), ("--jobs", args.jobs)):
             if v < 1:
                 raise DesignError(design.path, [f"{name} = {v}; allowed: >= 1"])
@@ -612,12 +760,12 @@ def main(argv=None) -> int:
               + (f"; pair alone {_pct(r['single']['difference'])}" if "single" in r else ""), flush=True)
         recs.append(r)
     out = Path(args.out)
-    records = out / "ltca_calculix"
+    records = out / "calculix_ltca"
     records.mkdir(parents=True, exist_ok=True)
     write_text(records / f"{design.name}.json", json.dumps(dict(design=design.name, design_hash=design.digest(),
                                                                 angles=recs), indent=1, default=_plain))
-    write_text(out / "ltca_calculix.md", report(records))
-    print(f"written: {out / 'ltca_calculix.md'}")
+    write_text(out / "calculix_ltca.md", report(records))
+    print(f"written: {out / 'calculix_ltca.md'}")
     return 0
 
 
