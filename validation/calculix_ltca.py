@@ -7,33 +7,45 @@ pinion hub and its rotation measured (issue 19, item 6, third bullet).
 
 The model, independent of the LTCA's condensed compliance (ltca/):
 
-* both members as one body carrying every tooth of the pairs on the lattice at that angle
-  (circular-arc: :func:`geometry.circular_arc.multi_tooth.multi_tooth_solid` with the pairs'
-  tooth offsets; involute: :class:`geometry.involute.fe_pair.InvoluteToothPair` with as many
-  teeth in the model as the offsets need, the full ring); the body frame is turned so that the
-  middle pair's teeth are the modelled ones (the bodies are rotationally symmetric, so pair ``j``
-  at pinion angle ``phi`` is the tooth ``j - j_c`` of bodies placed at ``phi + j_c p``);
-* curved quadratic tetrahedra (C3D10), refined along every loaded tooth's contact path near its
-  contact at that angle (the reference pair's path turned onto the tooth; the stiffness stage
-  refines the whole engagement of one tooth, which for four or five teeth would be several times
-  the DOFs CalculiX can solve here); every drive-flank node of a loaded tooth projected onto the
-  analytic flank (:func:`fem.tooth_mesh.attach_contact_flank`, applied tooth by tooth in the
-  tooth's own frame): straight-sided C3D10 are about 20 % off (/work/shared/design/fe-contact-notes.md);
+* each member one body carrying every loaded tooth of the pairs on the lattice at that angle and
+  one unloaded tooth beyond the outer ones (:data:`SPARE_TEETH`: an outer loaded tooth then has
+  its neighbour, as in the gear; circular-arc: :func:`geometry.circular_arc.multi_tooth.multi_tooth_solid`,
+  the whole member when the offsets cover it; involute: the ring sector of
+  :class:`geometry.involute.fe_pair.InvoluteToothPair`, symmetric about the modelled tooth); the
+  body frame is turned so that the middle pair's teeth are the modelled ones (the bodies are
+  rotationally symmetric, so pair ``j`` at pinion angle ``phi`` is the tooth ``j - j_c`` of bodies
+  placed at ``phi + j_c p``);
+* curved quadratic tetrahedra (C3D10) at the stiffness stage's sizes (``[mesh]``, the options
+  change them), refined along every loaded tooth's contact path near its contact at that angle
+  (the reference pair's path turned onto the tooth; the stiffness stage refines the whole
+  engagement of one tooth, which for four or five teeth would be several times the DOFs); every
+  drive-flank node of a loaded tooth projected onto the analytic flank
+  (:func:`fem.tooth_mesh.attach_contact_flank`, tooth by tooth in the tooth's own frame):
+  straight-sided C3D10 are about 20 % off (/work/shared/design/fe-contact-notes.md); where gmsh's
+  surface mesh crosses itself (the circular-arc gear's multi-tooth loft) the size on the paths is
+  cut by 0.85 and the body meshed again;
+* the design's ``[modification]`` cut into those flank nodes (moved along the inward normal by
+  :func:`ltca.modifications.removal`, the removal the LTCA adds to its gaps);
 * placed at the rigid-ratio angle (:meth:`ToothPair.transforms` with no transmission error), as the
-  LTCA measures its rotation from there; the pinion bore tied to a rigid hub (``*RIGID BODY``)
+  LTCA measures its rotation from there; with relieved flanks the pinion starts at the LTCA's
+  kinematic TE plus 0.5 um along the line of action (:func:`start_rotation`: no pair would touch
+  otherwise), added to the rotation read; the pinion bore tied to a rigid hub (``*RIGID BODY``)
   whose rotation node carries the torque (``*CLOAD``), the gear rim (circular-arc) or bore
-  (involute) clamped;
+  (involute) clamped, as in the stiffness stage;
 * one surface-to-surface contact pair per tooth pair (pinion flank slave, gear flank master,
-  the facets near that pair's contact), frictionless, linear penalty 1e8 MPa/mm (the single-pair
-  check's: 1e6 gave 0.7 % less torque, bench/calculix_check.py);
-* read: the hub rotation and each pair's contact force.
+  the facets within 2.5 Hertz semi-major axes of that pair's contact), frictionless, linear
+  penalty 1e8 MPa/mm (the single-pair check's: 1e6 gave 0.7 % less torque, validation/calculix_check.py);
+  one load increment (``*STATIC`` 1.0: 7-14 Newton iterations; the four increments of 0.25 took 20
+  for the same answer within 0.1 %);
+* read: the hub rotation and each pair's contact force and moment about the pinion axis.
 
-For the split of any difference, the same angle is also run with one pair alone (the pair that
-carries the most in the LTCA, at the torque it carries there) on one-tooth bodies meshed by the
-same rules, against the stiffness stage's FE of that pair alone (the LTCA's own block for it,
-no coupling): that ratio is CalculiX's mesh and formulation error at that load; what the
-all-pairs ratio adds to it is the tooth-to-tooth coupling and neighbour support (ltca/coupling.py),
-which the LTCA run with ``[ltca] coupling_teeth = 0`` and ``neighbour_support = false`` switches off.
+For the split of any difference, the pair the LTCA loads most at that angle is also run alone, at
+the torque it carries there, on the stiffness stage's bodies (one-tooth sector, or the involute
+ring of ``teeth_in_model``) meshed by the same rules, against the LTCA's own block for that pair
+(the stiffness stage's FE, no coupling): that ratio is CalculiX's mesh and formulation error at
+that load; what the all-pairs ratio adds to it is how CalculiX's tooth-to-tooth interaction
+differs from ours. Both our LTCA runs are reported: the design as it is (coupling and neighbour
+support, ltca/coupling.py) and with ``[ltca] coupling_teeth = 0``, ``neighbour_support = false``.
 
 Units: SI here, mm N MPa in the deck.
 """
@@ -59,7 +71,7 @@ from skfem import MeshTet2
 from design.errors import DesignError
 from design.loader import load_design
 from fem import problem
-from fem.mesh import VolumeMesh, c3d10_connectivity, mesh_volume
+from fem.mesh import MeshingError, VolumeMesh, c3d10_connectivity, mesh_volume
 from fem.tooth_mesh import attach_contact_flank, densify, project_to_flank
 from geometry import gear_types
 from geometry.circular_arc import multi_tooth
@@ -83,6 +95,11 @@ NARROW_FACTOR, NARROW_GRADING = 0.3, 0.5
 SPARE_TEETH = 1
 #: the overlap [m] of the first pair to close at CalculiX's start with relieved flanks (:func:`start_rotation`)
 START_OVERCLOSURE_M = 0.5e-6
+#: gmsh's surface mesh crossing itself (on the circular-arc gear's multi-tooth loft, where the
+#: refined contact paths meet its narrow faces): the size on the paths is cut by MESH_REFINE and
+#: the body meshed again, up to MESH_RETRIES times (ltca/coupling.py does the same with its size)
+SELF_CROSSING = ("PLC", "overlapping facets")
+MESH_RETRIES, MESH_REFINE = 4, 0.85
 #: loft sections of the circular-arc multi-tooth solid (the stiffness stage's one-tooth solid: 33)
 N_SECTIONS = 33
 
@@ -120,7 +137,7 @@ class PointsSize:
 
     def refine(self, lines):
         """Add the narrow features' polylines (body frame [m])."""
-        h = max(NARROW_FACTOR * self.h_max, self.h_contact)
+        h = NARROW_FACTOR * self.h_max
         lines = [np.asarray(L, float) for L in lines if len(L) > 1]
         if lines:
             self.parts.append((np.vstack([densify(L, 0.5 * h) for L in lines]), h, h, NARROW_GRADING))
@@ -192,7 +209,6 @@ def member_mesh(pair, which: str, body_offsets, teeth: dict, h_contact: float, b
     [modification] ``mod`` set, moved into the tooth by the material it removes there
     (:func:`ltca.modifications.removal`, the LTCA's own gap of a modification)."""
     clouds = [densify(P, 0.25 * h_contact) @ rz(a).T for a, P in teeth.values() if len(P)]
-    size = PointsSize(np.vstack(clouds), h_contact, h_max, band, growth)
     flank = {}
 
     def post(vm):
@@ -209,14 +225,25 @@ def member_mesh(pair, which: str, body_offsets, teeth: dict, h_contact: float, b
             flank[d] = turned.facets["contact_flank"]
         return {f"contact_flank_facets_{d}": int(f.size) for d, f in flank.items()}
 
-    vm = mesh_volume(_solid_builder(pair, which, sorted(body_offsets), size), size, order=2, post=post)
+    for _ in range(MESH_RETRIES):
+        size = PointsSize(np.vstack(clouds), h_contact, h_max, band, growth)
+        try:
+            vm = mesh_volume(_solid_builder(pair, which, sorted(body_offsets), size), size, order=2, post=post)
+            break
+        except MeshingError as exc:                # gmsh's own message inside
+            if not any(msg in str(exc) for msg in SELF_CROSSING):
+                raise
+            h_contact *= MESH_REFINE
+    else:
+        raise MeshingError("generate", f"{which}: the surface mesh crossed itself down to {h_contact:.3g} m on the "
+                                       "contact paths")
     X = vm.mesh.doflocs
     r_in = pair.member_size(which)[0]
     clamped = np.flatnonzero(np.abs(np.hypot(X[0], X[1]) - r_in) < 1e-3 * h_contact + 1e-7)
     if clamped.size == 0:
         raise RuntimeError(f"{which}: no node on the clamped radius {r_in:.6g} m")
     return MemberMesh(which=which, mesh=vm.mesh, flank_facets=flank, clamped_nodes=clamped, n_dofs=vm.n_dofs,
-                      quality=dict(vm.quality))
+                      quality=dict(vm.quality, h_contact_m=h_contact))
 
 
 def relieve(pair, which: str, vm: VolumeMesh, mod) -> float:
@@ -627,9 +654,11 @@ def _verdict(recs, key) -> str:
 
 def report(records_dir) -> str:
     """results/validation/calculix_ltca.md from every design's records (``<design>.json``)."""
-    recs = []
+    recs, overrides = [], {}
     for f in sorted(Path(records_dir).glob("*.json")):
-        recs += json.loads(f.read_text())["angles"]
+        data = json.loads(f.read_text())
+        recs += data["angles"]
+        overrides[data["design"]] = data.get("overrides", [])
     head = ["# CalculiX against the loaded tooth contact analysis (issue 19, item 6)", "",
             "Each row: the whole mesh at one pinion angle under the design torque, every pair on the LTCA's "
             "lattice at that angle in contact at once in one CalculiX 2.20 model (curved C3D10, multi-tooth "
@@ -638,24 +667,29 @@ def report(records_dir) -> str:
             "`LtcaResult.loaded_te_rad`): 'coupled' is the design as it is (tooth-to-tooth coupling and "
             "neighbour support, ltca/coupling.py), 'independent' the same design with `[ltca] coupling_teeth = 0`, "
             "`neighbour_support = false`. Forces: each pair's normal force, in the order of the pair labels "
-            "(the pair that entered the mesh first is the lowest label). Model and method: the docstring of "
+            "(the pair that entered the mesh first is the lowest label). Rotations are from the rigid-ratio angle; "
+            "the ratios are of the elastic part, the rotation less the kinematic TE of the design's modification "
+            "(the LTCA's `unloaded_te_rad`, 0 for unmodified flanks), which both models share. Model and method: the docstring of "
             "validation/calculix_ltca.py. Command: `python -m validation.calculix_ltca designs/<design>.toml "
             "--angles 2` (records in results/validation/calculix_ltca/).", "",
             "| design | pinion angle [deg] | pairs | CalculiX rotation [urad] | ours coupled [urad] "
-            "| ours independent [urad] | CalculiX / coupled | CalculiX / independent | pair forces CalculiX [N] "
-            "| pair forces coupled [N] | pair forces independent [N] | CalculiX DOFs | CalculiX wall (CPU) [s] |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "| ours independent [urad] | kinematic TE [urad] | CalculiX / coupled | CalculiX / independent "
+            "| pair forces CalculiX [N] | pair forces coupled [N] | pair forces independent [N] | CalculiX DOFs "
+            "| CalculiX wall (CPU) [s] |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     rows = [f"| {r['design']} | {r['phi_deg']:.3f} | {_list(r['labels'], '{:d}')} "
             f"| {1e6 * r['rotation_ccx_rad']:.3f} | {1e6 * r['rotation_ours_rad']:.3f} "
-            f"| {1e6 * r['rotation_ours_independent_rad']:.3f} | {1 + r['difference']:.4f} "
+            f"| {1e6 * r['rotation_ours_independent_rad']:.3f} | {1e6 * r.get('rotation_unloaded_rad', 0.0):.3f} "
+            f"| {1 + r['difference']:.4f} "
             f"| {1 + r['difference_independent']:.4f} | {_list(r['ccx']['pair_normal_force_N'])} "
             f"| {_list(r['force_ours_N'])} | {_list(r['force_ours_independent_N'])} | {r['ccx']['dofs']} "
             f"| {r['ccx']['ccx_s']:.0f} ({r['ccx']['ccx_cpu_s']:.0f}) |" for r in recs]
     verdict = ["", "## Against the criterion (CalculiX rotation within 2 % of ours)", ""]
     for name in dict.fromkeys(r["design"] for r in recs):
         sub = [r for r in recs if r["design"] == name]
-        verdict.append(f"- {name}, {len(sub)} angles: coupled {_verdict(sub, 'difference')}; independent teeth "
-                       f"{_verdict(sub, 'difference_independent')}.")
+        changed = f" (with `--set {' '.join(overrides[name])}`)" if overrides.get(name) else ""
+        verdict.append(f"- {name}{changed}, {len(sub)} angles: coupled {_verdict(sub, 'difference')}; independent "
+                       f"teeth {_verdict(sub, 'difference_independent')}.")
     split = ["", "## Where a difference comes from", "",
              "One pair alone (the one the LTCA loads most at that angle, at the torque it carries there) on the "
              "stiffness stage's bodies (one-tooth sector / the involute ring of `teeth_in_model`), meshed by the "
@@ -763,7 +797,8 @@ def main(argv=None) -> int:
     records = out / "calculix_ltca"
     records.mkdir(parents=True, exist_ok=True)
     write_text(records / f"{design.name}.json", json.dumps(dict(design=design.name, design_hash=design.digest(),
-                                                                angles=recs), indent=1, default=_plain))
+                                                                overrides=list(args.set), angles=recs),
+                                                           indent=1, default=_plain))
     write_text(out / "calculix_ltca.md", report(records))
     print(f"written: {out / 'calculix_ltca.md'}")
     return 0
