@@ -303,8 +303,9 @@ def write_deck(path, members, placements, contacts, torque_N_m, E, nu, penalty_M
     Parameters
     ----------
     path : output ``.inp``.
-    members : (pinion, gear) :class:`MemberMesh`, body frames [m].
-    placements : ((R1, t1), (R2, t2)) fixed frame X = R x + t.
+    members : [pinion, gear, ...] :class:`MemberMesh`, body frames [m]: the pinion first, then one
+        gear body, or (``--gear-teeth-independent``) one per loaded gear tooth.
+    placements : [(R1, t1), (R2, t2), ...] fixed frame X = R x + t, one per member.
     contacts : list of :class:`ContactSpec`.
     torque_N_m : moment about +z on the pinion hub [N m] (its sign closes the contacts).
     Returns the surface names per pair, ``[(slave, master)]``.
@@ -329,20 +330,25 @@ def write_deck(path, members, placements, contacts, torque_N_m, E, nu, penalty_M
         raise RuntimeError("the deck assumes the pinion axis is the fixed z axis through the origin")
     ref, rot = n_total + 1, n_total + 2
     lines += [f"{ref}, 0.0, 0.0, 0.0", f"{rot}, 0.0, 0.0, 0.0"]
-    for k, (name, conn) in enumerate(zip(("PINION", "GEAR"), conns)):
-        lines.append(f"*ELEMENT, TYPE=C3D10, ELSET=E{name}")
+    elsets = ["EPINION"] + [f"EGEAR{k}" for k in range(1, len(members))]
+    for k, (name, conn) in enumerate(zip(elsets, conns)):
+        lines.append(f"*ELEMENT, TYPE=C3D10, ELSET={name}")
         lines += [f"{elem_off[k] + j + 1}, " + ", ".join(str(node_off[k] + v + 1) for v in c) for j, c in enumerate(conn)]
-    lines += ["*MATERIAL, NAME=STEEL", "*ELASTIC", f"{E / 1e6:.6e}, {nu}",
-              "*SOLID SECTION, ELSET=EPINION, MATERIAL=STEEL", "*SOLID SECTION, ELSET=EGEAR, MATERIAL=STEEL"]
-    for k, (m, tag) in enumerate(zip(members, ("NBORE", "NCLAMP"))):
-        lines.append(f"*NSET, NSET={tag}")
-        lines += _lines_of(np.asarray(m.clamped_nodes) + node_off[k] + 1)
+    lines += ["*MATERIAL, NAME=STEEL", "*ELASTIC", f"{E / 1e6:.6e}, {nu}"]
+    lines += [f"*SOLID SECTION, ELSET={name}, MATERIAL=STEEL" for name in elsets]
+    lines.append("*NSET, NSET=NBORE")
+    lines += _lines_of(np.asarray(members[0].clamped_nodes) + node_off[0] + 1)
+    lines.append("*NSET, NSET=NCLAMP")
+    lines += _lines_of(np.concatenate([np.asarray(m.clamped_nodes) + node_off[k] + 1
+                                       for k, m in enumerate(members) if k > 0]))
     lines += ["*NSET, NSET=NROT", str(rot)]
     names = []
     for c in contacts:
         pair_names = []
-        for k, (m, d, centre, tag) in enumerate(zip(members, (c.offset_pinion, c.offset_gear),
-                                                    (c.point_pinion_m, c.point_gear_m), ("SP", "SG"))):
+        gear_k = next(k for k in range(1, len(members)) if c.offset_gear in members[k].flank_facets)
+        for k, d, centre, tag in ((0, c.offset_pinion, c.point_pinion_m, "SP"),
+                                  (gear_k, c.offset_gear, c.point_gear_m, "SG")):
+            m = members[k]
             f = np.asarray(m.flank_facets[d])
             cen = m.mesh.doflocs[:, m.mesh.facets[:, f]].mean(axis=1)
             f = f[np.linalg.norm(cen.T - centre, axis=1) < c.radius_m]
@@ -443,7 +449,7 @@ def widened(teeth, gear_type: str) -> list:
 
 
 def build_case(pair, teeth_count: dict, pitch: float, phi: float, labels, psis, sizes: MeshSizes,
-               extent_a, body_offsets=None, mod=None, start_rad: float = 0.0):
+               extent_a, body_offsets=None, mod=None, start_rad: float = 0.0, gear_teeth_independent=False):
     """Meshes, placements and contact surfaces of the pairs ``labels`` (their reference-pair
     angles ``psis``) with the pinion at ``phi`` [rad], in bodies placed at ``phi + j_c p``
     (``j_c`` the middle label). ``body_offsets``: {member: tooth offsets the bodies carry}
@@ -451,7 +457,10 @@ def build_case(pair, teeth_count: dict, pitch: float, phi: float, labels, psis, 
     ``extent_a``: each pair's Hertz semi-major axis (line half-length) at the full design load [m].
     ``mod``: the design's [modification], cut into the loaded flanks. ``start_rad``: the pinion is
     placed this much beyond the rigid-ratio angle in the closing sense (relieved flanks leave every
-    pair open there, and CalculiX's pinion would have no stiffness at the start)."""
+    pair open there, and CalculiX's pinion would have no stiffness at the start).
+    ``gear_teeth_independent``: the gear as one one-tooth body per loaded tooth (the stiffness
+    stage's gear body, each clamped on its own), a diagnostic with the body model of an LTCA
+    whose ``coupling_members`` leave the gear out."""
     labels = [int(j) for j in labels]
     centre = labels[len(labels) // 2]
     offsets = tooth_offsets(pair, labels, centre, pitch, teeth_count)
@@ -471,6 +480,11 @@ def build_case(pair, teeth_count: dict, pitch: float, phi: float, labels, psis, 
             if np.linalg.norm(moved - states.point[a_pair]) > 1e-7:
                 raise RuntimeError(f"pair {j}: the {which} tooth placed at offset {d} misses the pair's contact point "
                                    f"by {np.linalg.norm(moved - states.point[a_pair]):.3g} m")
+        if which == "gear" and gear_teeth_independent:
+            for d in sorted(teeth):
+                members.append(member_mesh(pair, which, [d], {d: teeth[d]}, sizes.h_contact, sizes.band, sizes.h_max,
+                                           sizes.growth, mod))
+            continue
         body = (body_offsets or {}).get(which, widened(teeth, pair.gear_type))
         members.append(member_mesh(pair, which, body, teeth, sizes.h_contact, sizes.band, sizes.h_max, sizes.growth,
                                    mod))
@@ -481,7 +495,7 @@ def build_case(pair, teeth_count: dict, pitch: float, phi: float, labels, psis, 
                 for a, j in enumerate(labels)]
     sign = float(np.sign(np.nanmean(states.lever_arm1)))
     (R1, t1), gear_place = placements
-    placements = ((rz(sign * start_rad) @ R1, t1), gear_place)
+    placements = [(rz(sign * start_rad) @ R1, t1)] + [gear_place] * (len(members) - 1)
     return members, placements, contacts, sign
 
 
@@ -507,13 +521,14 @@ def run_ccx(workdir, stem: str, timeout_s: float, threads: int = 1) -> tuple[flo
 
 
 def solve_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a, torque_N_m, E, nu, workdir, stem,
-               timeout_s, threads=1, body_offsets=None, penalty=1e8, mod=None, start_rad=0.0) -> dict:
+               timeout_s, threads=1, body_offsets=None, penalty=1e8, mod=None, start_rad=0.0,
+               gear_teeth_independent=False) -> dict:
     """Mesh, write, run and read one CalculiX case: the rotation [rad] from the rigid-ratio angle
     (``start_rad`` + CalculiX's; positive closing the contacts, as the LTCA's), each pair's
     contact force and torque, DOFs and times."""
     t0 = time.perf_counter()
     members, placements, contacts, sign = build_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a,
-                                                     body_offsets, mod, start_rad)
+                                                     body_offsets, mod, start_rad, gear_teeth_independent)
     t_mesh = time.perf_counter() - t0
     Path(workdir).mkdir(parents=True, exist_ok=True)
     names = write_deck(Path(workdir) / f"{stem}.inp", members, placements, contacts, sign * torque_N_m, E, nu,
@@ -527,8 +542,9 @@ def solve_case(pair, teeth_count, pitch, phi, labels, psis, sizes, extent_a, tor
                 labels=[c.label for c in contacts],
                 pair_torque_N_m=pair_torque, pair_normal_force_N=pair_normal,
                 dofs=int(sum(m.n_dofs for m in members)), dofs_pinion=int(members[0].n_dofs),
-                dofs_gear=int(members[1].n_dofs), ccx_s=dt, ccx_cpu_s=cpu, mesh_s=t_mesh,
-                teeth=dict(pinion=sorted(members[0].flank_facets), gear=sorted(members[1].flank_facets)),
+                dofs_gear=int(sum(m.n_dofs for m in members[1:])), ccx_s=dt, ccx_cpu_s=cpu, mesh_s=t_mesh,
+                teeth=dict(pinion=sorted(members[0].flank_facets),
+                           gear=sorted(d for m in members[1:] for d in m.flank_facets)),
                 min_sicn=float(min(m.quality.get("min_sicn", float("nan")) for m in members)))
 
 
@@ -581,7 +597,8 @@ def single_body_offsets(pair) -> dict:
     return {w: list(range(-k, k + 1)) for w in ("pinion", "gear")}
 
 
-def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeout_s, threads, single=True) -> dict:
+def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeout_s, threads, single=True,
+                gear_teeth_independent=False) -> dict:
     """CalculiX against the LTCA at the pinion angle ``phi_rad[i]`` (design torque): all pairs, and
     (``single``) the most loaded pair alone."""
     tca_r, st, lt = res["tca"], res["stiffness"], res["ltca"]
@@ -599,13 +616,15 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
     mod = design.modification if modifications.is_set(design.modification) else None
     theta0 = float(lt.unloaded_te_rad[i])
     ccx_all = solve_case(pair, z, pitch, phi, labels, psis, sizes, ext, T, E, nu, workdir, f"{tag}_all",
-                         timeout_s, threads, mod=mod, start_rad=start_rotation(theta0, lt.lever_arm_m))
+                         timeout_s, threads, mod=mod, start_rad=start_rotation(theta0, lt.lever_arm_m),
+                         gear_teeth_independent=gear_teeth_independent)
     ours = float(lt.loaded_te_rad[d, i])
     li = res_indep["ltca"]
     if [int(j) for j in li.pair_label[i, :n]] != labels:
         raise RuntimeError(f"angle {i}: the LTCA with and without coupling has other pairs in contact")
     indep = float(li.loaded_te_rad[d, i])
     rec = dict(design=design.name, index=i, phi_deg=math.degrees(phi), torque_N_m=T, labels=labels,
+               gear_teeth_independent=bool(gear_teeth_independent),
                pairs_loaded_ours=int(np.sum(share > 1e-6)), share_ours=[float(s) for s in share],
                share_ours_independent=[float(s) for s in li.pair_torque_share[d, i, :n]],
                force_ours_N=[float(f) for f in lt.pair_force_N[d, i, :n]],
@@ -737,6 +756,9 @@ def parse_args(argv):
     p.add_argument("--growth", type=float, help="size growth away from the band (default: the design's [mesh])")
     p.add_argument("--band-mm", type=float, help="refined band half-width (default: the stiffness stage's)")
     p.add_argument("--no-single", action="store_true", help="skip the one-pair-alone runs")
+    p.add_argument("--gear-teeth-independent", action="store_true",
+                   help="diagnostic: the CalculiX gear as one one-tooth body per loaded tooth (the body model of an "
+                   "LTCA without the gear in [ltca] coupling_members); records go to calculix_ltca_gear_independent/")
     p.add_argument("--timeout", type=float, default=1800.0, help="per CalculiX run [s]")
     p.add_argument("--threads", type=int, default=1, help="CalculiX solver threads")
     p.add_argument("--jobs", type=int, default=1, help="worker processes of the pipeline stages")
@@ -788,19 +810,21 @@ def main(argv=None) -> int:
     recs = []
     for i in idx:
         print(f"{design.name}: angle {i} ({math.degrees(lt.phi_rad[i]):.3f} deg), decks in {workdir}", flush=True)
-        r = check_angle(design, res, res_indep, i, sizes, workdir, args.timeout, args.threads, not args.no_single)
+        r = check_angle(design, res, res_indep, i, sizes, workdir, args.timeout, args.threads, not args.no_single,
+                        args.gear_teeth_independent)
         print(f"  ours {r['rotation_ours_rad']:.6e} rad, CalculiX {r['rotation_ccx_rad']:.6e} rad "
               f"({_pct(r['difference'])}; {r['ccx']['dofs']} DOFs, {r['ccx']['ccx_s']:.0f} s)"
               + (f"; pair alone {_pct(r['single']['difference'])}" if "single" in r else ""), flush=True)
         recs.append(r)
     out = Path(args.out)
-    records = out / "calculix_ltca"
+    stem = "calculix_ltca_gear_independent" if args.gear_teeth_independent else "calculix_ltca"
+    records = out / stem
     records.mkdir(parents=True, exist_ok=True)
     write_text(records / f"{design.name}.json", json.dumps(dict(design=design.name, design_hash=design.digest(),
                                                                 overrides=list(args.set), angles=recs),
                                                            indent=1, default=_plain))
-    write_text(out / "calculix_ltca.md", report(records))
-    print(f"written: {out / 'calculix_ltca.md'}")
+    write_text(out / f"{stem}.md", report(records))
+    print(f"written: {out / f'{stem}.md'}")
     return 0
 
 
