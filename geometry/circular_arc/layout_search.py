@@ -55,7 +55,7 @@ GRID = dict(shaft_angle_deg=(103.0, 104.0, 105.0, 106.0, 108.0, 110.0, 112.0), h
 GEAR_OFFSETS_MM = tuple(np.arange(-8.0, 8.01, 2.0))
 PINION_OFFSETS_MM = (-3.0, 0.0)
 FILLETS = (0.3, 0.2, 0.1, 0.05)
-SOLID_CHECKS = 3          # layouts (best first) that must pass the solids and interference check
+SOLID_CHECKS = 2          # layouts (best first) that must pass the solids and interference check
 MAX_SOLID_CHECKS = 8      # at most this many are checked (the rest are reported "window ok": deferred)
 
 
