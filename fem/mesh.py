@@ -106,20 +106,33 @@ class PathSize:
 
     def add_gmsh_fields(self, gmsh) -> int:
         """Distance (to points on the path) + linear Threshold; returns the field tag."""
-        occ = gmsh.model.occ
-        tags = [occ.addPoint(*p) for p in self.points]
+        return distance_threshold_fields(gmsh, [(self.points, self.h_contact, self.h_max, self.r_inner,
+                                                 max(self.grading, 1e-12))])
+
+
+def distance_threshold_fields(gmsh, parts) -> int:
+    """gmsh's background size field of one or more point clouds: per part ``(points (n, 3) [m],
+    size at them h0, size far away h1, radius r of the size h0, grading g)`` a Distance to the
+    points and a linear Threshold (h0 within r, growing at g up to h1), the smallest of them
+    (Min) where there are several; returns the background field's tag."""
+    occ, f = gmsh.model.occ, gmsh.model.mesh.field
+    tags = []
+    for points, h0, h1, r, g in parts:
+        pts = [occ.addPoint(*p) for p in points]
         occ.synchronize()
-        f = gmsh.model.mesh.field
         dist = f.add("Distance")
-        f.setNumbers(dist, "PointsList", tags)
+        f.setNumbers(dist, "PointsList", pts)
         thr = f.add("Threshold")
         f.setNumber(thr, "InField", dist)
-        f.setNumber(thr, "SizeMin", self.h_contact)
-        f.setNumber(thr, "SizeMax", self.h_max)
-        f.setNumber(thr, "DistMin", self.r_inner)
-        f.setNumber(thr, "DistMax", self.r_inner + (self.h_max - self.h_contact) / max(self.grading, 1e-12))
-        f.setAsBackgroundMesh(thr)
-        return thr
+        for key, value in (("SizeMin", h0), ("SizeMax", h1), ("DistMin", r), ("DistMax", r + (h1 - h0) / g)):
+            f.setNumber(thr, key, value)
+        tags.append(thr)
+    tag = tags[0]
+    if len(tags) > 1:
+        tag = f.add("Min")
+        f.setNumbers(tag, "FieldsList", tags)
+    f.setAsBackgroundMesh(tag)
+    return tag
 
 
 def path_size_field(path_points, h_contact: float, h_max: float,

@@ -35,7 +35,7 @@ from scipy.spatial import Delaunay, cKDTree
 
 from design.errors import DesignError
 from fem.elasticity import ClampedBody
-from fem.mesh import MeshingError, PathSize, mesh_volume
+from fem.mesh import MeshingError, PathSize, distance_threshold_fields, mesh_volume
 from fem.near_field import depth_points, probes_at
 from fem.tooth_mesh import project_to_flank
 from runner.sources import source_hashes
@@ -174,25 +174,8 @@ class _Size:
         return min(sizes)
 
     def add_gmsh_fields(self, gmsh) -> int:
-        """Distance + Threshold per part (as :class:`fem.mesh.PathSize`), their Min as the background."""
-        occ, f = gmsh.model.occ, gmsh.model.mesh.field
-        tags = []
-        for _, points, h0, h1, r, g in self._parts():
-            pts = [occ.addPoint(*p) for p in points]
-            occ.synchronize()
-            dist = f.add("Distance")
-            f.setNumbers(dist, "PointsList", pts)
-            thr = f.add("Threshold")
-            f.setNumber(thr, "InField", dist)
-            for key, value in (("SizeMin", h0), ("SizeMax", h1), ("DistMin", r), ("DistMax", r + (h1 - h0) / g)):
-                f.setNumber(thr, key, value)
-            tags.append(thr)
-        tag = tags[0]
-        if len(tags) > 1:
-            tag = f.add("Min")
-            f.setNumbers(tag, "FieldsList", tags)
-        f.setAsBackgroundMesh(tag)
-        return tag
+        """Distance + Threshold per part, their Min as the background (:func:`fem.mesh.distance_threshold_fields`)."""
+        return distance_threshold_fields(gmsh, [(points, h0, h1, r, g) for _, points, h0, h1, r, g in self._parts()])
 
 
 def _normal_probes(body, X, normals, depth):

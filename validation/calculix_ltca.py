@@ -71,7 +71,7 @@ from skfem import MeshTet2
 from design.errors import DesignError
 from design.loader import load_design
 from fem import problem
-from fem.mesh import MeshingError, VolumeMesh, c3d10_connectivity, mesh_volume
+from fem.mesh import MeshingError, VolumeMesh, c3d10_connectivity, distance_threshold_fields, mesh_volume
 from fem.tooth_mesh import attach_contact_flank, densify, project_to_flank
 from geometry import gear_types
 from geometry.circular_arc import multi_tooth
@@ -151,25 +151,7 @@ class PointsSize:
 
     def add_gmsh_fields(self, gmsh) -> int:
         """Distance + Threshold per part, their Min as the background field (read by mesh_volume)."""
-        occ, f = gmsh.model.occ, gmsh.model.mesh.field
-        tags = []
-        for P, h0, r, g in self.parts:
-            pts = [occ.addPoint(*p) for p in P]
-            occ.synchronize()
-            dist = f.add("Distance")
-            f.setNumbers(dist, "PointsList", pts)
-            thr = f.add("Threshold")
-            f.setNumber(thr, "InField", dist)
-            for key, value in (("SizeMin", h0), ("SizeMax", self.h_max), ("DistMin", r),
-                               ("DistMax", r + (self.h_max - h0) / g)):
-                f.setNumber(thr, key, value)
-            tags.append(thr)
-        tag = tags[0]
-        if len(tags) > 1:
-            tag = f.add("Min")
-            f.setNumbers(tag, "FieldsList", tags)
-        f.setAsBackgroundMesh(tag)
-        return tag
+        return distance_threshold_fields(gmsh, [(P, h0, self.h_max, r, g) for P, h0, r, g in self.parts])
 
 
 def local_path(pair, which: str, psi: float, path_points, reach: float) -> np.ndarray:
