@@ -284,7 +284,6 @@ def face_coordinates(gp, phi1):
     return fc.face_coord_pinion - gp.face_centre1, fc.face_coord_gear - gp.face_centre2
 
 
-@lru_cache(maxsize=64)
 def scan_angles(gp: GearPairGeometry, n_scan=181) -> np.ndarray:
     """The pinion angles [rad] the engagement window is scanned on: the range of the continuous
     contact-root table, at most +-pi (it does not depend on where the faces sit)."""
@@ -316,6 +315,7 @@ def window_on_scan(gp: GearPairGeometry, phis, ex) -> tuple:
     return int(i0), int(i1)
 
 
+@lru_cache(maxsize=64)
 def engagement_window(gp: GearPairGeometry, n_scan=181):
     """(phi_in, phi_out) [rad]: pinion angles of meshing-in and meshing-out.
 
