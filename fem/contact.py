@@ -255,7 +255,7 @@ def cell_average_matrix(n_cells: int, n_sub, weights: np.ndarray | None = None) 
 
 
 # ------------------------------------------------------ complementarity
-def _solve_active(C, g0, m, T, A):
+def solve_active_set(C, g0, m, T, A):
     """Forces lambda on the active set A and the approach theta: C_AA lambda_A = m_A theta - g0_A
     with m_A . lambda_A = T.  C is a compliance (symmetric positive definite), so C_AA is
     factorised once by Cholesky and theta follows from two solves with it (half the work of an
@@ -303,11 +303,12 @@ def solve_complementarity(C: np.ndarray, g0: np.ndarray, m: np.ndarray,
     ok = m > 0
     first = np.flatnonzero(ok)[np.argmin(g0[ok] / m[ok])]
     A = np.array([first])
-    if active0 is not None and np.any(np.asarray(active0, bool) & ok):
-        A = np.flatnonzero(np.asarray(active0, bool) & ok)
+    start = np.flatnonzero(np.asarray(active0, bool) & ok) if active0 is not None else A[:0]
+    if start.size:
+        A = start
     seen = set()
     for it in range(1, max_iter + 1):
-        lam, theta = _solve_active(C, g0, m, T, A)
+        lam, theta = solve_active_set(C, g0, m, T, A)
         w = g0 - m * theta + C[:, A] @ lam[A]
         inA = np.zeros(g0.size, bool)
         inA[A] = True
@@ -329,7 +330,7 @@ def _primal_active_set(C, g0, m, T, tol, max_iter=10000):
     ok = m > 0
     first = np.flatnonzero(ok)[np.argmin(g0[ok] / m[ok])]
     A = [first]
-    lam, theta = _solve_active(C, g0, m, T, np.array(A))
+    lam, theta = solve_active_set(C, g0, m, T, np.array(A))
     for it in range(1, max_iter):
         w = g0 - m * theta + C[:, A] @ lam[A]
         w[A] = np.inf
@@ -340,7 +341,7 @@ def _primal_active_set(C, g0, m, T, tol, max_iter=10000):
             return lam, theta, act, it
         A.append(j)
         while True:
-            lam_new, th_new = _solve_active(C, g0, m, T, np.array(A))
+            lam_new, th_new = solve_active_set(C, g0, m, T, np.array(A))
             neg = [a for a in A if lam_new[a] < 0]
             if not neg:
                 lam, theta = lam_new, th_new

@@ -21,9 +21,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
 
-from fem.contact import solve_complementarity
+from fem.contact import solve_active_set, solve_complementarity
 
 
 @dataclass(frozen=True)
@@ -79,21 +78,10 @@ def assemble(blocks: dict, sizes) -> np.ndarray:
 
 
 def tangent_compliance(C, m, active) -> float:
-    """d theta / d T [rad/(N m)] of the contact problem with its active set held:
-    1 / (m_A . C_AA^-1 m_A), C_AA by Cholesky (a compliance: symmetric positive definite)."""
-    A = np.flatnonzero(active)
-    try:
-        x = cho_solve(cho_factor(C[np.ix_(A, A)], check_finite=False), m[A], check_finite=False)
-        return float(1.0 / (m[A] @ x))
-    except np.linalg.LinAlgError:            # not positive definite: the bordered system by LU
-        n = A.size
-        M = np.zeros((n + 1, n + 1))
-        M[:n, :n] = C[np.ix_(A, A)]
-        M[:n, n] = -m[A]
-        M[n, :n] = m[A]
-        rhs = np.zeros(n + 1)
-        rhs[n] = 1.0
-        return float(np.linalg.solve(M, rhs)[n])
+    """d theta / d T [rad/(N m)] of the contact problem with its active set held: the approach of
+    that set under a unit torque and no gap, 1 / (m_A . C_AA^-1 m_A) (:func:`fem.contact.solve_active_set`)."""
+    m = np.asarray(m, float)
+    return float(solve_active_set(C, np.zeros(m.size), m, 1.0, np.flatnonzero(active))[1])
 
 
 def solve_mesh(C, gap, lever_arm, pair_of_cell, torque: float, unloaded_rotation: float = 0.0,
