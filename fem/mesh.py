@@ -163,6 +163,26 @@ class MeshingError(RuntimeError):
         return (MeshingError, (self.stage, self.detail))
 
 
+#: gmsh's messages for a surface mesh that crosses itself (a narrow face at a coarse size): the
+#: 3D mesher reports it as a PLC error or as overlapping boundary facets, depending on where it trips
+SELF_CROSSING = ("PLC", "overlapping facets")
+
+
+def mesh_finer_while_self_crossing(mesh_at, h: float, retries: int, refine: float):
+    """``mesh_at(h)`` (a :class:`VolumeMesh`), meshed again at ``h * refine`` while gmsh's surface
+    mesh crosses itself (:data:`SELF_CROSSING`), at most ``retries`` times; any other
+    :class:`MeshingError` is raised.  Returns ``(mesh, h)``, with ``mesh`` None (and ``h`` the size
+    after the last refinement) when every try crossed itself."""
+    for _ in range(retries):
+        try:
+            return mesh_at(h), h
+        except MeshingError as exc:               # gmsh's own message inside
+            if not any(msg in str(exc) for msg in SELF_CROSSING):
+                raise
+            h *= refine
+    return None, h
+
+
 def mesh_volume(build: Callable, size: Callable, order: int = 2,
                 projectors: dict | None = None, optimize: bool = True,
                 seed: int = 0, post: Callable | None = None) -> VolumeMesh:

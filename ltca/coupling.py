@@ -35,7 +35,7 @@ from scipy.spatial import Delaunay, cKDTree
 
 from design.errors import DesignError
 from fem.elasticity import ClampedBody
-from fem.mesh import MeshingError, PathSize, distance_threshold_fields, mesh_volume
+from fem.mesh import MeshingError, PathSize, distance_threshold_fields, mesh_finer_while_self_crossing, mesh_volume
 from fem.near_field import depth_points, probes_at
 from fem.tooth_mesh import project_to_flank
 from runner.sources import source_hashes
@@ -54,9 +54,6 @@ NARROW_FACTOR, NARROW_GRADING = 0.3, 0.5
 NEAR_RADIUS, FAR_GRADING, FAR_SIZE = 2.0, 0.3, 3.0
 #: unit loads solved per call of the factorisation (memory: n_dofs x SOLVE_COLUMNS x 8 B a copy)
 SOLVE_COLUMNS = 64
-#: gmsh's messages for a surface mesh that crosses itself (a narrow face at a coarse size): the
-#: 3D mesher reports it as a PLC error or as overlapping boundary facets, depending on where it trips
-SELF_CROSSING = ("PLC", "overlapping facets")
 
 
 #: the parts of the body model between the teeth: the blocks between pairs, and the own tooth's
@@ -113,25 +110,20 @@ def _body(pair, which, neighbours, h, near, E, nu, solver, sections=None):
     """The coarse clamped body with ``neighbours`` teeth each side (0: the one-tooth sector), and
     the element size it was meshed with: ``h`` at the points ``near`` (n, 3) (:class:`_Size`), or
     smaller where gmsh's surface mesh of a narrow face (the gear's tooth-space bottoms) crossed
-    itself at ``h`` (:data:`SELF_CROSSING`)."""
+    itself at ``h`` (:data:`fem.mesh.SELF_CROSSING`)."""
     r_in = pair.member_size(which)[0]
 
-    for _ in range(MESH_RETRIES):
+    def mesh_at(h):
         size = _Size(h, near)
 
         def build(gmsh):
             vol, lines = pair.multi_tooth_solid(which, neighbours, sections=sections)
             size.refine(lines)                   # read by mesh_volume after build, when it meshes
             gmsh.model.addPhysicalGroup(3, [vol], name="body")
+        return mesh_volume(build, size, order=2)
 
-        try:
-            vm = mesh_volume(build, size, order=2)
-            break
-        except MeshingError as exc:               # gmsh's own message inside
-            if not any(msg in str(exc) for msg in SELF_CROSSING):
-                raise
-            h *= MESH_REFINE
-    else:
+    vm, h = mesh_finer_while_self_crossing(mesh_at, h, MESH_RETRIES, MESH_REFINE)
+    if vm is None:
         raise CouplingBodyError(f"{which}: the coupling body could not be meshed down to {h:.3g} m (surface mesh crossing itself)")
     X = vm.mesh.doflocs
     fixed = np.flatnonzero(np.abs(np.hypot(X[0], X[1]) - r_in) < 1e-3 * h + 1e-7)

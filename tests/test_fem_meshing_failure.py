@@ -17,7 +17,7 @@ from design.errors import DesignError
 from design.loader import load_design
 from design.view import view
 from fem import stiffness_stage
-from fem.mesh import MeshingError
+from fem.mesh import MeshingError, mesh_finer_while_self_crossing
 from runner import registry
 from runner.cache import Cache
 from runner.context import StageContext
@@ -54,3 +54,22 @@ def test_a_tooth_gmsh_cannot_mesh_is_a_design_error_naming_the_mesh_keys(tmp_pat
                  "size_max_mm = 6 (allowed 0.1 to 100)", "growth = 0.5"):
         assert text in msg, text
     assert not list((tmp_path / "cache").rglob("*.pkl"))   # nothing of the failing item was stored
+
+
+def test_a_self_crossing_surface_mesh_is_retried_finer_and_other_failures_are_not():
+    sizes = []
+
+    def crossing_above(limit, message="generate: Invalid boundary mesh (overlapping facets) on surface 12"):
+        def mesh_at(h):
+            sizes.append(h)
+            if h > limit:
+                raise MeshingError("generate", message)
+            return f"mesh at {h:g}"
+        return mesh_at
+
+    assert mesh_finer_while_self_crossing(crossing_above(0.3), 1.0, 4, 0.5) == ("mesh at 0.25", 0.25)
+    assert sizes == [1.0, 0.5, 0.25]
+    assert mesh_finer_while_self_crossing(crossing_above(0.01), 1.0, 3, 0.5) == (None, 0.125)
+    with pytest.raises(MeshingError, match="ScaledJac"):      # not a self-crossing: no retry
+        mesh_finer_while_self_crossing(crossing_above(0.3, "order: Failed to reach critical value ScaledJac"),
+                                       1.0, 4, 0.5)

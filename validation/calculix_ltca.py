@@ -71,7 +71,8 @@ from skfem import MeshTet2
 from design.errors import DesignError
 from design.loader import load_design
 from fem import problem
-from fem.mesh import MeshingError, VolumeMesh, c3d10_connectivity, distance_threshold_fields, mesh_volume
+from fem.mesh import (MeshingError, VolumeMesh, c3d10_connectivity, distance_threshold_fields,
+                      mesh_finer_while_self_crossing, mesh_volume)
 from fem.tooth_mesh import attach_contact_flank, densify, project_to_flank
 from geometry import gear_types
 from geometry.circular_arc import multi_tooth
@@ -95,10 +96,9 @@ NARROW_FACTOR, NARROW_GRADING = 0.3, 0.5
 SPARE_TEETH = 1
 #: the overlap [m] of the first pair to close at CalculiX's start with relieved flanks (:func:`start_rotation`)
 START_OVERCLOSURE_M = 0.5e-6
-#: gmsh's surface mesh crossing itself (on the circular-arc gear's multi-tooth loft, where the
+#: gmsh's surface mesh crossing itself (fem.mesh.SELF_CROSSING; on the circular-arc gear's multi-tooth loft, where the
 #: refined contact paths meet its narrow faces): the size on the paths is cut by MESH_REFINE and
 #: the body meshed again, up to MESH_RETRIES times (ltca/coupling.py does the same with its size)
-SELF_CROSSING = ("PLC", "overlapping facets")
 MESH_RETRIES, MESH_REFINE = 4, 0.85
 #: loft sections of the circular-arc multi-tooth solid (the stiffness stage's one-tooth solid: 33)
 N_SECTIONS = 33
@@ -207,16 +207,12 @@ def member_mesh(pair, which: str, body_offsets, teeth: dict, h_contact: float, b
             flank[d] = turned.facets["contact_flank"]
         return {f"contact_flank_facets_{d}": int(f.size) for d, f in flank.items()}
 
-    for _ in range(MESH_RETRIES):
-        size = PointsSize(np.vstack(clouds), h_contact, h_max, band, growth)
-        try:
-            vm = mesh_volume(_solid_builder(pair, which, sorted(body_offsets), size), size, order=2, post=post)
-            break
-        except MeshingError as exc:                # gmsh's own message inside
-            if not any(msg in str(exc) for msg in SELF_CROSSING):
-                raise
-            h_contact *= MESH_REFINE
-    else:
+    def mesh_at(h_path):
+        size = PointsSize(np.vstack(clouds), h_path, h_max, band, growth)
+        return mesh_volume(_solid_builder(pair, which, sorted(body_offsets), size), size, order=2, post=post)
+
+    vm, h_contact = mesh_finer_while_self_crossing(mesh_at, h_contact, MESH_RETRIES, MESH_REFINE)
+    if vm is None:
         raise MeshingError("generate", f"{which}: the surface mesh crossed itself down to {h_contact:.3g} m on the "
                                        "contact paths")
     X = vm.mesh.doflocs
