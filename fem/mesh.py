@@ -168,6 +168,11 @@ class MeshingError(RuntimeError):
 SELF_CROSSING = ("PLC", "overlapping facets")
 
 
+def is_self_crossing(exc: MeshingError) -> bool:
+    """Whether gmsh's failure ``exc`` is its surface mesh crossing itself (:data:`SELF_CROSSING`)."""
+    return any(msg in str(exc) for msg in SELF_CROSSING)
+
+
 def mesh_finer_while_self_crossing(mesh_at, h: float, retries: int, refine: float):
     """``mesh_at(h)`` (a :class:`VolumeMesh`), meshed again at ``h * refine`` while gmsh's surface
     mesh crosses itself (:data:`SELF_CROSSING`), at most ``retries`` times; any other
@@ -177,7 +182,7 @@ def mesh_finer_while_self_crossing(mesh_at, h: float, retries: int, refine: floa
         try:
             return mesh_at(h), h
         except MeshingError as exc:               # gmsh's own message inside
-            if not any(msg in str(exc) for msg in SELF_CROSSING):
+            if not is_self_crossing(exc):
                 raise
             h *= refine
     return None, h

@@ -35,7 +35,8 @@ from scipy.spatial import Delaunay, cKDTree
 
 from design.errors import DesignError
 from fem.elasticity import ClampedBody
-from fem.mesh import MeshingError, PathSize, distance_threshold_fields, mesh_finer_while_self_crossing, mesh_volume
+from fem.mesh import (MeshingError, PathSize, distance_threshold_fields, is_self_crossing,
+                      mesh_finer_while_self_crossing, mesh_volume)
 from fem.near_field import depth_points, probes_at
 from fem.tooth_mesh import project_to_flank
 from runner.sources import source_hashes
@@ -110,17 +111,31 @@ def _body(pair, which, neighbours, h, near, E, nu, solver, sections=None):
     """The coarse clamped body with ``neighbours`` teeth each side (0: the one-tooth sector), and
     the element size it was meshed with: ``h`` at the points ``near`` (n, 3) (:class:`_Size`), or
     smaller where gmsh's surface mesh of a narrow face (the gear's tooth-space bottoms) crossed
-    itself at ``h`` (:data:`fem.mesh.SELF_CROSSING`)."""
+    itself at ``h`` (:data:`fem.mesh.SELF_CROSSING`). ``sections``: the tca's one-tooth sections
+    (33 stations, fine profiles), lofted from when given; where their many narrow patches make the
+    surface mesh cross itself, the member's own coarse loft (17 stations) is tried at the same
+    ``h`` before a smaller one: the default gear's 9-tooth body crossed itself from the tca's
+    sections at every size down to 0.6 mm and meshes from its own at 2.5 mm."""
     r_in = pair.member_size(which)[0]
 
-    def mesh_at(h):
+    def mesh_with(h, secs):
         size = _Size(h, near)
 
         def build(gmsh):
-            vol, lines = pair.multi_tooth_solid(which, neighbours, sections=sections)
+            vol, lines = pair.multi_tooth_solid(which, neighbours, sections=secs)
             size.refine(lines)                   # read by mesh_volume after build, when it meshes
             gmsh.model.addPhysicalGroup(3, [vol], name="body")
         return mesh_volume(build, size, order=2)
+
+    def mesh_at(h):
+        if sections is None:
+            return mesh_with(h, None)
+        try:
+            return mesh_with(h, sections)
+        except MeshingError as exc:              # the tca's fine sections (many narrow patches)
+            if not is_self_crossing(exc):
+                raise
+            return mesh_with(h, None)            # the member's own coarse loft, at the same size
 
     vm, h = mesh_finer_while_self_crossing(mesh_at, h, MESH_RETRIES, MESH_REFINE)
     if vm is None:
