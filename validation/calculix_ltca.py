@@ -575,10 +575,29 @@ def single_body_offsets(pair) -> dict:
     return {w: list(range(-k, k + 1)) for w in ("pinion", "gear")}
 
 
+def same_case(stored: dict | None, phi: float, labels, torque_N_m: float, sizes: MeshSizes, theta0: float,
+              gear_teeth_independent: bool) -> bool:
+    """Whether an earlier run's record ``stored`` of one angle has the CalculiX model of this one:
+    the same angle, pairs, torque, mesh sizes, start (the kinematic TE) and gear body model. Our
+    LTCA's settings ([ltca] coupling and support) are not in the CalculiX model."""
+    if not stored:
+        return False
+    z = stored["sizes"]
+    return (list(stored["labels"]) == list(labels) and math.isclose(stored["phi_deg"], math.degrees(phi), abs_tol=1e-9)
+            and math.isclose(stored["torque_N_m"], torque_N_m, rel_tol=1e-12)
+            and math.isclose(stored["rotation_unloaded_rad"], theta0, rel_tol=1e-9, abs_tol=1e-15)
+            and bool(stored.get("gear_teeth_independent", False)) == bool(gear_teeth_independent)
+            and all(math.isclose(z[k], v, rel_tol=1e-12) for k, v in (
+                ("h_contact_m", sizes.h_contact), ("band_m", sizes.band), ("h_max_m", sizes.h_max),
+                ("growth", sizes.growth))))
+
+
 def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeout_s, threads, single=True,
-                gear_teeth_independent=False) -> dict:
+                gear_teeth_independent=False, stored=None) -> dict:
     """CalculiX against the LTCA at the pinion angle ``phi_rad[i]`` (design torque): all pairs, and
-    (``single``) the most loaded pair alone."""
+    (``single``) the most loaded pair alone. ``stored``: an earlier run's record of this angle,
+    whose CalculiX results are taken instead of running CalculiX again where its model is the
+    same (:func:`same_case`; the pair alone also at the same pair and torque)."""
     tca_r, st, lt = res["tca"], res["stiffness"], res["ltca"]
     pair = gear_types.from_record(tca_r.gear_type, dict(tca_r.geometry))
     d = lt.design_index
@@ -593,9 +612,13 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
     tag = f"{design.name}_{i:03d}"
     mod = design.modification if modifications.is_set(design.modification) else None
     theta0 = float(lt.unloaded_te_rad[i])
-    ccx_all = solve_case(pair, z, pitch, phi, labels, psis, sizes, ext, T, E, nu, workdir, f"{tag}_all",
-                         timeout_s, threads, mod=mod, start_rad=start_rotation(theta0, lt.lever_arm_m),
-                         gear_teeth_independent=gear_teeth_independent)
+    reuse = same_case(stored, phi, labels, T, sizes, theta0, gear_teeth_independent)
+    if reuse:
+        ccx_all = stored["ccx"]
+    else:
+        ccx_all = solve_case(pair, z, pitch, phi, labels, psis, sizes, ext, T, E, nu, workdir, f"{tag}_all",
+                             timeout_s, threads, mod=mod, start_rad=start_rotation(theta0, lt.lever_arm_m),
+                             gear_teeth_independent=gear_teeth_independent)
     ours = float(lt.loaded_te_rad[d, i])
     li = res_indep["ltca"]
     if [int(j) for j in li.pair_label[i, :n]] != labels:
@@ -609,6 +632,7 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
                force_ours_independent_N=[float(f) for f in li.pair_force_N[d, i, :n]],
                rotation_ours_rad=ours, rotation_ours_independent_rad=indep,
                rotation_ccx_rad=ccx_all["rotation_rad"], ccx=ccx_all, rotation_unloaded_rad=theta0,
+               ccx_reused=bool(reuse),
                difference=(ccx_all["rotation_rad"] - theta0) / (ours - theta0) - 1.0,
                difference_independent=(ccx_all["rotation_rad"] - theta0) / (indep - theta0) - 1.0,
                sizes=dict(h_contact_m=sizes.h_contact, band_m=sizes.band, h_max_m=sizes.h_max, growth=sizes.growth))
@@ -619,10 +643,14 @@ def check_angle(design, res, res_indep, i: int, sizes: MeshSizes, workdir, timeo
         a = int(np.argmax(share))
         Tj = float(share[a]) * T
         ours_one, theta0_one = ours_single(design, pair, st, lt, float(psis[a]), Tj)
-        alone = solve_case(pair, z, pitch, float(psis[a]) - labels[a] * pitch, [labels[a]], psis[a:a + 1], sizes,
-                           ext[a:a + 1], Tj, E, nu, workdir, f"{tag}_single", timeout_s, threads,
-                           body_offsets=single_body_offsets(pair), mod=mod,
-                           start_rad=start_rotation(theta0_one, lt.lever_arm_m))
+        old = (stored or {}).get("single")
+        if reuse and old and old["label"] == labels[a] and math.isclose(old["torque_N_m"], Tj, rel_tol=1e-12):
+            alone = old["ccx"]
+        else:
+            alone = solve_case(pair, z, pitch, float(psis[a]) - labels[a] * pitch, [labels[a]], psis[a:a + 1], sizes,
+                               ext[a:a + 1], Tj, E, nu, workdir, f"{tag}_single", timeout_s, threads,
+                               body_offsets=single_body_offsets(pair), mod=mod,
+                               start_rad=start_rotation(theta0_one, lt.lever_arm_m))
         rec["single"] = dict(label=labels[a], torque_N_m=Tj, rotation_ours_rad=ours_one,
                              rotation_unloaded_rad=theta0_one, rotation_ccx_rad=alone["rotation_rad"], ccx=alone,
                              difference=(alone["rotation_rad"] - theta0_one) / (ours_one - theta0_one) - 1.0)
@@ -737,6 +765,11 @@ def parse_args(argv):
     p.add_argument("--gear-teeth-independent", action="store_true",
                    help="diagnostic: the CalculiX gear as one one-tooth body per loaded tooth (the body model of an "
                    "LTCA without the gear in [ltca] coupling_members); records go to calculix_ltca_gear_independent/")
+    p.add_argument("--ccx-records", metavar="FILE", help="an earlier run's records (calculix_ltca/<design>.json): "
+                   "CalculiX's results taken from there where its model is the same (angle, pairs, torque, mesh "
+                   "sizes), so that a change of our LTCA alone ([ltca] coupling) is scored without running CalculiX")
+    p.add_argument("--stem", help="name of the report and records folder (default calculix_ltca, or "
+                   "calculix_ltca_gear_independent with --gear-teeth-independent)")
     p.add_argument("--timeout", type=float, default=1800.0, help="per CalculiX run [s]")
     p.add_argument("--threads", type=int, default=1, help="CalculiX solver threads")
     p.add_argument("--jobs", type=int, default=1, help="worker processes of the pipeline stages")
@@ -758,6 +791,14 @@ def sizes_for(design, pair, args) -> MeshSizes:
                      growth=spec.growth if args.growth is None else args.growth)
 
 
+def stored_records(path) -> dict:
+    """{angle index: record} of an earlier run's records file (``--ccx-records``), {} for None."""
+    if path is None:
+        return {}
+    recs = json.loads(Path(path).read_text())["angles"]
+    return {int(r["index"]): r for r in recs}
+
+
 def main(argv=None) -> int:
     args = parse_args(sys.argv[1:] if argv is None else argv)
     try:
@@ -771,6 +812,12 @@ def main(argv=None) -> int:
                 raise DesignError(design.path, [f"{name} = {v}; allowed: >= 1"])
     except DesignError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        stored = stored_records(args.ccx_records)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        print(f"error: --ccx-records {args.ccx_records}: {exc}; allowed: the <design>.json a run of this command "
+              "wrote", file=sys.stderr)
         return 2
     res = stage_results(design, args.cache_dir, args.results_dir, args.jobs)
     res_indep = stage_results(indep, args.cache_dir, args.results_dir, args.jobs)
@@ -789,13 +836,13 @@ def main(argv=None) -> int:
     for i in idx:
         print(f"{design.name}: angle {i} ({math.degrees(lt.phi_rad[i]):.3f} deg), decks in {workdir}", flush=True)
         r = check_angle(design, res, res_indep, i, sizes, workdir, args.timeout, args.threads, not args.no_single,
-                        args.gear_teeth_independent)
+                        args.gear_teeth_independent, stored.get(i))
         print(f"  ours {r['rotation_ours_rad']:.6e} rad, CalculiX {r['rotation_ccx_rad']:.6e} rad "
               f"({_pct(r['difference'])}; {r['ccx']['dofs']} DOFs, {r['ccx']['ccx_s']:.0f} s)"
               + (f"; pair alone {_pct(r['single']['difference'])}" if "single" in r else ""), flush=True)
         recs.append(r)
     out = Path(args.out)
-    stem = "calculix_ltca_gear_independent" if args.gear_teeth_independent else "calculix_ltca"
+    stem = args.stem or ("calculix_ltca_gear_independent" if args.gear_teeth_independent else "calculix_ltca")
     records = out / stem
     records.mkdir(parents=True, exist_ok=True)
     write_text(records / f"{design.name}.json", json.dumps(dict(design=design.name, design_hash=design.digest(),
