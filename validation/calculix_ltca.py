@@ -696,7 +696,8 @@ def report(records_dir) -> str:
             "the ratios are of the elastic part, the rotation less the kinematic TE of the design's modification "
             "(the LTCA's `unloaded_te_rad`, 0 for unmodified flanks), which both models share. Model and method: the docstring of "
             "validation/calculix_ltca.py. Command: `python -m validation.calculix_ltca designs/<design>.toml "
-            "--angles 2` (records in results/validation/calculix_ltca/).", "",
+            "--angles 2` (records in results/validation/calculix_ltca/); a row marked 'stored run' took "
+            "CalculiX's results from an earlier run of the same CalculiX model (`--ccx-records`).", "",
             "| design | pinion angle [deg] | pairs | CalculiX rotation [urad] | ours coupled [urad] "
             "| ours independent [urad] | kinematic TE [urad] | CalculiX / coupled | CalculiX / independent "
             "| pair forces CalculiX [N] | pair forces coupled [N] | pair forces independent [N] | CalculiX DOFs "
@@ -708,7 +709,8 @@ def report(records_dir) -> str:
             f"| {1 + r['difference']:.4f} "
             f"| {1 + r['difference_independent']:.4f} | {_list(r['ccx']['pair_normal_force_N'])} "
             f"| {_list(r['force_ours_N'])} | {_list(r['force_ours_independent_N'])} | {r['ccx']['dofs']} "
-            f"| {r['ccx']['ccx_s']:.0f} ({r['ccx']['ccx_cpu_s']:.0f}) |" for r in recs]
+            f"| {r['ccx']['ccx_s']:.0f} ({r['ccx']['ccx_cpu_s']:.0f}){' stored run' if r.get('ccx_reused') else ''} |"
+            for r in recs]
     verdict = ["", "## Against the criterion (CalculiX rotation within 2 % of ours)", ""]
     for name in dict.fromkeys(r["design"] for r in recs):
         sub = [r for r in recs if r["design"] == name]
