@@ -37,6 +37,7 @@ section points, lofted with ``occ.addThruSections``), see :mod:`geometry.occ`.
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -133,7 +134,7 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
     md = member_data(gp, which)
     fillet, chamfer, opts, z, u = _station_grid(gp, which, md, n_sections, u_span, du, fillet, root_mode)
     if md["coast_model"] == "carried":
-        return _carried_sections(gp, which, md, n_profile, u_span, du, fillet, chamfer, opts, z, u)
+        return _carried_sections(gp, which, md, n_profile, u_span, du, fillet, chamfer, opts, z)
     r_tip, r_root = md["r_tip"], md["r_root"]
     tip_sign = md["tip_sign"]
     drive = _Flank(gp, md["drive"], z, u, tip_sign)
@@ -248,7 +249,7 @@ def _station_grid(gp, which, md, n_sections, u_span, du, fillet, root_mode):
     return fillet, chamfer, opts, z, u
 
 
-def _carried_sections(gp, which, md, n_profile, u_span, du, fillet, chamfer, opts, z, u):
+def _carried_sections(gp, which, md, n_profile, u_span, du, fillet, chamfer, opts, z):
     """Sections of a tooth whose coast flank holds the tooth thickness along the face
     (``coast_model = "carried"``, the gear).
 
@@ -264,6 +265,25 @@ def _carried_sections(gp, which, md, n_profile, u_span, du, fillet, chamfer, opt
     the helix and eased off the envelope
     (:func:`geometry.circular_arc.continued_flank.continue_drive`).
     """
+    drive, coast, short = _carried_flanks(gp, which, len(z), u_span, du)
+    s = _sections_at(gp, which, md, drive, coast, n_profile, fillet, chamfer, **opts)
+    s["copied_flank"] = {"drive": short.copy(), "coast": short.copy()}
+    s["extrapolated"] = short.copy()
+    ok = np.flatnonzero(~short)
+    s["exact_z_range"] = (float(z[ok[0]]), float(z[ok[-1]]))      # the relief is flagged in "exact"
+    s["coast_model"] = "carried"
+    return s
+
+
+@functools.lru_cache(maxsize=4)
+def _carried_flanks(gp: GearPairGeometry, which: str, n_sections: int, u_span: float, du: float):
+    """The drive flank (continued where short), the carried coast flank and the stations where the
+    drive was continued, of :func:`_carried_sections`: what its sections at any number of profile
+    points share (the tca stage samples the gear at 25 points for the solids and 41 for the
+    interference check; these curves are 1.2 of the 1.3 s each took). Cached per pair and
+    stations: callers only read them."""
+    md = member_data(gp, which)
+    _, _, _, z, u = _station_grid(gp, which, md, n_sections, u_span, du, None, None)
     r_tip, r_root = md["r_tip"], md["r_root"]
     tip_sign = md["tip_sign"]
     r_mid = 0.5 * (r_root + r_tip)
@@ -280,13 +300,8 @@ def _carried_sections(gp, which, md, n_profile, u_span, du, fillet, chamfer, opt
         raise GeometryError(f"{which}: the drive flank does not reach the mid-depth radius {r_mid:.6g} m at every station")
     coast_K, a_dK, _ = thinnest_conjugate_coast(gp, which, u_span, du)
     coast = _CarriedFlank.of(coast_K, z, a_d - a_dK, md["coast"])
-    s = _sections_at(gp, which, md, drive, coast, n_profile, fillet, chamfer, **opts)
-    s["copied_flank"] = {"drive": short.copy(), "coast": short.copy()}
-    s["extrapolated"] = short.copy()
-    ok = np.flatnonzero(~short)
-    s["exact_z_range"] = (float(z[ok[0]]), float(z[ok[-1]]))      # the relief is flagged in "exact"
-    s["coast_model"] = "carried"
-    return s
+    short.flags.writeable = False
+    return drive, coast, short
 
 
 def _sections_at(gp, which, md, drive, coast, n_profile, fillet, chamfer, force_fillet=None, root_mode=None):
