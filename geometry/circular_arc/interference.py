@@ -156,33 +156,43 @@ def _measure(gp, mem, qw, sw, X, phi, delta2, fine, reach, teeth):
     q, s = mem[qw], mem[sw]
     fr = _frames(gp, phi, delta2)
     (Rq, tq), (Rs, ts) = fr[qw], fr[sw]
-    out = []
-    for qt in teeth:
-        Rqt = Rq @ _rot_z(qt * q.pitch)
-        Y = (X @ Rqt.T + tq - ts) @ Rs                   # solid member's body frame
+    # every query tooth's points at once: the distances are per point, and one call of
+    # signed_distance per solid tooth instead of one per query and solid tooth (40 calls a pair
+    # of members and angle, most of them on a few points) took most of the check's time
+    teeth = list(teeth)
+    Ys, owner, index = [], [], []
+    for k, qt in enumerate(teeth):
+        Y = (X @ (Rq @ _rot_z(qt * q.pitch)).T + tq - ts) @ Rs      # solid member's body frame
         near = ((Y[:, 2] >= s.face[0] - 1e-9) & (Y[:, 2] <= s.face[1] + 1e-9)
                 & (np.hypot(Y[:, 0], Y[:, 1]) <= s.r_tip + reach))
-        if not near.any():
-            continue
         ii = np.flatnonzero(near)
-        Yn = Y[ii]
-        cz, _ = s.solid.centre(Yn[:, 2])
-        rel = np.arctan2(Yn[:, 1], Yn[:, 0]) - cz
-        tooth = np.rint(rel / s.pitch).astype(int)
-        side = np.where(rel - tooth * s.pitch >= 0, 1, -1)
-        best_d = np.full(len(ii), FAR)
-        best_t = np.zeros(len(ii), int)
-        best_r = np.full(len(ii), "", dtype=object)
-        best_y = Yn.copy()
-        for cand in (tooth, tooth + side):
-            for t in np.unique(cand):
-                sel = cand == t
-                Yt = Yn[sel] @ _rot_z(t * s.pitch)      # into the reference tooth's frame (rotate by -t p)
-                d, r = s.solid.signed_distance(Yt, order=4 if fine else 2, search_radius=SEARCH_RADIUS_M)
-                better = d < best_d[sel]
-                w = np.flatnonzero(sel)[better]
-                best_d[w], best_t[w], best_r[w], best_y[w] = d[better], t, r[better], Yt[better]
-        out.append((qt, ii, best_d, best_t, best_r, best_y))
+        Ys.append(Y[ii])
+        owner.append(np.full(len(ii), k))
+        index.append(ii)
+    Yn, owner, index = np.concatenate(Ys), np.concatenate(owner), np.concatenate(index)
+    if not len(Yn):
+        return []
+    cz, _ = s.solid.centre(Yn[:, 2])
+    rel = np.arctan2(Yn[:, 1], Yn[:, 0]) - cz
+    tooth = np.rint(rel / s.pitch).astype(int)
+    side = np.where(rel - tooth * s.pitch >= 0, 1, -1)
+    best_d = np.full(len(Yn), FAR)
+    best_t = np.zeros(len(Yn), int)
+    best_r = np.full(len(Yn), "", dtype=object)
+    best_y = Yn.copy()
+    for cand in (tooth, tooth + side):
+        for t in np.unique(cand):
+            sel = cand == t
+            Yt = Yn[sel] @ _rot_z(t * s.pitch)          # into the reference tooth's frame (rotate by -t p)
+            d, r = s.solid.signed_distance(Yt, order=4 if fine else 2, search_radius=SEARCH_RADIUS_M)
+            better = d < best_d[sel]
+            w = np.flatnonzero(sel)[better]
+            best_d[w], best_t[w], best_r[w], best_y[w] = d[better], t, r[better], Yt[better]
+    out = []
+    for k, qt in enumerate(teeth):
+        m = owner == k
+        if m.any():
+            out.append((qt, index[m], best_d[m], best_t[m], best_r[m], best_y[m]))
     return out
 
 
