@@ -8,13 +8,16 @@ from the sections -- each against an independent reference.
 - the pinion tip thickness from the sections against the analytic helicoid thickness.
 """
 import math
+import re
 
 import numpy as np
 import pytest
 
 import presets  # tests/presets.py: the shipped designs as GearPairGeometry
 from geometry.circular_arc import (ellipse_edges, feasibility, interference, solids, tca)
+from geometry.circular_arc import tca_stage as ca_tca
 from geometry.circular_arc.surfaces import flank_derivatives
+from runner.registry import BY_NAME
 
 
 def _helical_bar(R=2e-3, c0=5e-3, twist=20.0, n_sec=41, n_pts=400):
@@ -147,3 +150,13 @@ def test_the_stage_refuses_an_interfering_design_naming_the_place_and_the_parame
     msg = str(err.value)
     assert "fillet03.toml" in msg and "fillet_radius_factor" in msg and "root fillet" in msg
     assert "interfere" in msg and "mm from the" in msg
+
+
+def test_every_refusal_advice_names_keys_the_geometry_reads():
+    """What an interference refusal tells the user to change is a key of a section the tca stage
+    reads (a key it does not read would change nothing: the coast-flank advice once named
+    [excitation] backlash_mm, which the geometry never sees)."""
+    reads = set(BY_NAME["tca"].reads)
+    for *_, advice in ca_tca._INTERFERENCE_FIX:
+        named = set(re.findall(r"\[(\w+)\]", advice))
+        assert named and named <= reads, (advice, named - reads)

@@ -34,7 +34,10 @@ _INTERFERENCE_FIX = (
      "where the pinion tip passes) or addendum_pinion_factor, or raise dedendum_gear_factor"),
     (("root fillet", "root"), ("tip", "tip chamfer"),
      "lower [gear] addendum_gear_factor or fillet_radius_factor, or raise dedendum_pinion_factor"),
-    (("coast flank",), None, "raise [excitation] backlash_mm or change the helix angles"),
+    # the geometry's coast-side thinning is its own 0.06 m_p (docs/geometry.md), not [excitation]
+    # backlash_mm: that key would change nothing here
+    (("coast flank",), None, "change [gear] shaft_angle_deg or the helix angles (the gear's coast flank is its "
+     "thinnest station's conjugate profile carried along the face, docs/geometry.md)"),
 )
 
 # which [gear] keys move each GearPairGeometry quantity named in a GeometryError message
