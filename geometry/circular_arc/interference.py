@@ -22,7 +22,7 @@ OpenCASCADE solids.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 
 import numpy as np
@@ -206,6 +206,69 @@ REACH_M = 0.5e-3
 SEARCH_RADIUS_M = 1e-3
 
 
+#: sub-angles per coarse step at which the pinion's coast flank is swept for the gear's cut-back
+CUTBACK_SUBSTEPS = 3
+#: the cut-back clears the deepest point found by this much more, along the normal [m]
+CUTBACK_MARGIN_M = 2e-6
+#: the pinion surfaces whose sweep cuts the gear's coast side back: its coast flank, and its tip
+#: and tip chamfers, which pass the gear's coast flank low in the space
+PINION_SWEEPING = ("coast flank", "tip chamfer", "tip")
+#: the gear surfaces the cut-back turns: its coast flank and, with it, its tip chamfer
+GEAR_CUT = ("coast flank", "tip chamfer")
+
+
+def is_coast_side(where: dict) -> bool:
+    """Whether a clearance's place (``Clearance.where``) is the pinion sweeping into the gear's
+    coast side, which :func:`coast_cutback` cuts back."""
+    return where.get("pinion_region") in PINION_SWEEPING and where.get("gear_region") in GEAR_CUT
+
+
+def coast_cutback(gp, phi_ref: float, sections: dict, delta2: float = 0.0,
+                  angles_per_pitch: int = ANGLES_PER_PITCH, reach_m: float = REACH_M) -> tuple:
+    """How far the gear's coast side must be turned into its tooth, station by station, for the
+    pinion's coast flank to sweep past it over one mesh period: ((z [m], angle [rad]), ...) at the
+    gear's section stations, () where nothing of the pinion's coast flank enters the gear's coast
+    flank or tip chamfer.
+
+    The gear's coast flank is its thinnest station's conjugate profile carried along the face
+    (:func:`geometry.circular_arc.solids._carried_sections`); at other stations the conjugate
+    profile's shape differs, and near the tip the carried one can stand where the pinion's coast
+    flank passes (S = 110 deg, b2 = 60 deg: 0.39 mm into the gear's tip chamfer). The points of the
+    pinion's coast flank, tip and tip chamfers (``PINION_SWEEPING``) are placed at ``CUTBACK_SUBSTEPS`` angles per coarse step, each point that
+    is inside the gear's coast flank or tip chamfer asks for its depth over its radius (plus
+    ``CUTBACK_MARGIN_M``) at its own station and the two beside it; the solid the cut-back gives is
+    checked again by :func:`pair_clearance` (the caller's)."""
+    mem = {w: _Member(gp, w, sections[w]) for w in ("pinion", "gear")}
+    p, g = mem["pinion"], mem["gear"]
+    Xp = p.pts[np.isin(p.reg, PINION_SWEEPING)]
+    Xg = g.pts[np.isin(g.reg, GEAR_CUT)]          # the other way round too: gear points inside the pinion
+    zg = np.asarray(sections["gear"]["z"], float)
+    need = np.zeros(len(zg))
+
+    def ask(depth, at):                          # depth (n,) [m] at gear-frame points at (n, 3)
+        a = (CUTBACK_MARGIN_M + depth) / np.hypot(at[:, 0], at[:, 1])
+        k = np.clip(np.searchsorted(zg, at[:, 2]), 0, len(zg) - 1)
+        for o in (-1, 0, 1):
+            np.maximum.at(need, np.clip(k + o, 0, len(zg) - 1), a)
+
+    step = gp.angular_pitch1 / angles_per_pitch
+    n = angles_per_pitch * CUTBACK_SUBSTEPS
+    for phi in phi_ref + np.arange(n) * step / CUTBACK_SUBSTEPS:
+        for _, _, d, _, sr, Y in _measure(gp, mem, "pinion", "gear", Xp, phi, delta2, True, reach_m,
+                                          _teeth(mem, "pinion")):
+            hit = (d < 0) & np.isin(sr, GEAR_CUT)
+            if hit.any():
+                ask(-d[hit], Y[hit])
+        for _, ii, d, _, sr, _ in _measure(gp, mem, "gear", "pinion", Xg, phi, delta2, True, reach_m,
+                                           _teeth(mem, "gear")):
+            hit = (d < 0) & np.isin(sr, PINION_SWEEPING)
+            if hit.any():
+                ask(-d[hit], Xg[ii[hit]])
+    if not np.any(need > 0):
+        return ()
+    return tuple((float(z), float(a)) for z, a in zip(zg, need))
+
+
 def pair_clearance(gp, phi_ref: float, delta2: float = 0.0, sections: dict | None = None,
                    angles_per_pitch: int = ANGLES_PER_PITCH, reach_m: float = REACH_M) -> Clearance:
     """Minimum clearance between all pinion and gear teeth over one mesh period.
@@ -291,3 +354,53 @@ def describe(c: Clearance) -> str:
     return (f"{c.min_clearance_m * 1e3:+.4f} mm between the pinion {w.get('pinion_region')} and the gear "
             f"{w.get('gear_region')} at pinion angle {math.degrees(w.get('phi1_rad', float('nan'))):.2f} deg, "
             f"{w.get('radius_m', float('nan')) * 1e3:.2f} mm from the {w.get('solid_member')} axis")
+
+
+#: passes of the gear's coast cut-back at most (each measured on the solid the last one gave: a
+#: turn moves the helical flank less far along its normal than the depth asked for, so the passes
+#: converge geometrically, by about 0.37 a pass at S = 110 deg); they end when one adds less than
+#: CUTBACK_DONE_M at the tip radius
+CUTBACK_PASSES, CUTBACK_DONE_M = 12, 1e-6
+
+
+def cut_back_gear_coast(gp, phi_mid: float, fine: dict, log=None):
+    """The pair with its gear's coast side turned into the tooth where the pinion sweeps into it
+    (:func:`coast_cutback`), and the check's sections of it;
+    the pair as it is where nothing enters (every shipped design).
+
+    A turn moves the helical flank less far along its normal than the depth it was asked for
+    (``r |n . e_phi|`` per radian, not ``r``), so each pass after the first divides what is still
+    asked at a station by how much of the last turn there came off the depth (a secant step,
+    clipped to [0.2, 1]): at S = 110 deg the plain passes took 8 (ratio 0.37 a pass)."""
+    z = np.asarray(fine["gear"]["z"], float)
+    total = np.zeros(len(z))
+    last_step = last_need = None
+    for _ in range(CUTBACK_PASSES):
+        cut = coast_cutback(gp, phi_mid, fine)
+        need = np.array([a for _, a in cut]) if cut else np.zeros(len(z))
+        if need.max() * gp.tip_radius2 < CUTBACK_DONE_M:
+            break
+        step = need
+        if last_step is not None:
+            took = np.where(last_step > 0, (last_need - need) / np.maximum(last_step, 1e-300), 1.0)
+            step = need / np.clip(took, 0.2, 1.0)
+        total = total + step
+        last_step, last_need = step, need
+        gp = replace(gp, coast_cutback2=tuple(zip(z.tolist(), total.tolist())))
+        if log is not None:
+            log(f"gear coast flank cut back where the pinion sweeps it: up to {1e3 * total.max():.3f} mrad "
+                    f"at {int(np.sum(total > 0))} of {len(z)} stations")
+        fine = dict(fine, gear=solids.tooth_sections(gp, "gear", N_SECTIONS, N_PROFILE))
+    return gp, fine
+
+
+def clearance_after_coast_cut_back(gp, phi_ref: float, sections: dict, log=None):
+    """:func:`pair_clearance`, and where what interferes is the pinion sweeping into the gear's
+    coast side (:func:`is_coast_side`), again after :func:`cut_back_gear_coast`. Returns
+    (clearance, the pair, its sections as sampled here): the tca stage and the layout search
+    both check a pair so."""
+    c = pair_clearance(gp, phi_ref, sections=sections)
+    if interferes(c) and is_coast_side(c.where):
+        gp, sections = cut_back_gear_coast(gp, phi_ref, sections, log)
+        c = pair_clearance(gp, phi_ref, sections=sections)
+    return c, gp, sections

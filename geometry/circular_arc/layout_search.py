@@ -192,7 +192,14 @@ def check_solids(base_text, c: Candidate, folder, fillets=FILLETS) -> Candidate:
             c.status = f"solids: {exc}"[:120]
             return c
         a, b = tca.engagement_window(gp)
-        cl = interference.pair_clearance(gp, 0.5 * (a + b), sections=sections)
+        cl, gp, sections = interference.clearance_after_coast_cut_back(gp, 0.5 * (a + b), sections)
+        if gp.coast_cutback2:
+            c.notes.append(f"gear coast cut back up to {1e3 * max(t for _, t in gp.coast_cutback2):.2f} mrad")
+            try:                       # the tooth it leaves, as the tca stage checks it
+                c.tip_gear_mm = feasibility.check_gear_pointed(gp, sections["gear"]) * 1e3
+            except GeometryError as exc:
+                c.status = f"solids after the coast cut-back: {exc}"[:120]
+                return c
         c.min_clearance_mm = cl.min_clearance_m * 1e3
         if not interference.interferes(cl):
             c.values, c.status = vals, "ok"

@@ -60,6 +60,12 @@ class GearPairGeometry:
         Gear rim thickness below the root cylinder [m] (its inner face is clamped).
     face_centre1, face_centre2 : float
         Axial position of each face mid-plane, measured from the common perpendicular [m].
+    coast_cutback2 : tuple of (z, angle)
+        The gear's coast flank turned into its tooth by ``angle`` [rad] at the axial positions
+        ``z`` [m] of its body frame, linearly between them (constant beyond): where the pinion's
+        coast flank sweeps into the gear's carried coast profile
+        (:func:`geometry.circular_arc.interference.coast_cutback`, applied by the tca stage);
+        () for none.
     """
 
     normal_module: float
@@ -89,10 +95,15 @@ class GearPairGeometry:
     rim_thickness2: float = 0.0
     face_centre1: float = 0.0
     face_centre2: float = 0.0
+    coast_cutback2: tuple = ()
     name: str = field(default="custom", compare=False)
 
     def __post_init__(self):
         mn = self.normal_module
+        cut = tuple((float(z), float(a)) for z, a in self.coast_cutback2)   # hashable, from lists too
+        object.__setattr__(self, "coast_cutback2", cut)
+        for _, a in cut:
+            check_range("coast_cutback2", a, 0.0, 0.1, unit=" rad")
         check_range("normal_module", mn, 1e-4, 0.1, unit=" m")
         for nm, (lo, hi) in (("z1", L.TEETH_PINION), ("z2", L.TEETH_GEAR)):
             v = getattr(self, nm)

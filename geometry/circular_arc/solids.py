@@ -46,6 +46,7 @@ from geometry.circular_arc.continued_flank import _continue_flanks, continue_dri
 from geometry.circular_arc.fillet_chamfer import _chamfer_ends, _flank_side
 from geometry.circular_arc.helical_extension import _extend_helically
 from geometry.circular_arc.pair_geometry import GearPairGeometry
+from geometry.circular_arc import surfaces
 from geometry.circular_arc.surfaces import design_point, gear_axis
 from geometry.errors import GeometryError
 from geometry.polygons import _arc_points, _line_points, _polar, _wrap, ear_clip, is_simple, shoelace_area
@@ -299,7 +300,11 @@ def _carried_flanks(gp: GearPairGeometry, which: str, n_sections: int, u_span: f
     if not np.all(np.isfinite(a_d)):
         raise GeometryError(f"{which}: the drive flank does not reach the mid-depth radius {r_mid:.6g} m at every station")
     coast_K, a_dK, _ = thinnest_conjugate_coast(gp, which, u_span, du)
-    coast = _CarriedFlank.of(coast_K, z, a_d - a_dK, md["coast"])
+    turn = a_d - a_dK
+    if gp.coast_cutback2:                        # into the tooth, as the backlash thinning turns it
+        zc, ac = np.asarray(gp.coast_cutback2, float).T
+        turn = turn - surfaces._gear_thinning_sign(gp) * np.interp(z, zc, ac)
+    coast = _CarriedFlank.of(coast_K, z, turn, md["coast"])
     short.flags.writeable = False
     return drive, coast, short
 

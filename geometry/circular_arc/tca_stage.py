@@ -97,14 +97,18 @@ def _interference_advice(where) -> str:
     return "change [gear] shaft_angle_deg / helix angles, the addenda or fillet_radius_factor"
 
 
-def check_interference(design, gp, phi_mid, sections) -> interference.Clearance:
-    """Full-pair clearance over one mesh period; DesignError (exit 2) where the teeth interfere."""
-    c = interference.pair_clearance(gp, phi_mid, sections=sections)
+def check_interference(design, gp, phi_mid, sections, ctx=None):
+    """Full-pair clearance over one mesh period, with the gear's coast side cut back first where
+    that is what interferes (:func:`geometry.circular_arc.interference.clearance_after_coast_cut_back`);
+    DesignError (exit 2) where the teeth
+    interfere. Returns (clearance, the pair, the check's sections of it)."""
+    c, gp, sections = interference.clearance_after_coast_cut_back(gp, phi_mid, sections,
+                                                                  ctx.log if ctx is not None else None)
     if interference.interferes(c):
         raise DesignError(design.path, [
             f"[gear]: the teeth interfere: {interference.describe(c)} (allowed: clearance >= "
             f"-{interference.TOLERANCE_M * 1e3:.3f} mm, the check's resolution); {_interference_advice(c.where)}"])
-    return c
+    return c, gp, sections
 
 
 def preflight(design):
@@ -130,16 +134,16 @@ def compute(design, inputs, ctx):
     # profile coordinate: arc length along the normal profile from the design contact curve
     prof1, prof2 = cs.params[:, 1] * gp.rho1, cs.params[:, 3] * gp.rho2
     fe_phi = tca.fe_positions(gp, design.fe.positions, span)
+    # the check on its own, finer profile sampling: at the solids' 25 points per flank it read the
+    # working contact of HX1 at -88 um instead of about 0 (at 41: -0.07 um)
+    fine = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE) for w in ("pinion", "gear")}
+    ctx.log("interference check: every pinion tooth against every gear tooth over one mesh period")
+    clearance, gp, _ = check_interference(design, gp, float(0.5 * (a + b)), fine, ctx)
     sections = pair_figure.member_sections(gp)
     try:
         gear_tip = feasibility.check_gear_pointed(gp, sections["gear"])
     except GeometryError as exc:
         raise DesignError(design.path, [f"[gear] addendum_gear_factor = {design.gear.addendum_gear_factor:g}: {exc}"]) from None
-    ctx.log("interference check: every pinion tooth against every gear tooth over one mesh period")
-    # the check on its own, finer profile sampling: at the solids' 25 points per flank it read the
-    # working contact of HX1 at -88 um instead of about 0 (at 41: -0.07 um)
-    fine = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE) for w in ("pinion", "gear")}
-    clearance = check_interference(design, gp, float(0.5 * (a + b)), fine)
     cuts = ellipse_edges.ellipse_cuts(gp, cs, hz)
     fe_states = tca.contact_states(gp, fe_phi, strict=False)     # handed to the FE stage
     cuts_fe = ellipse_edges.ellipse_cuts(gp, fe_states, tca.hertz_along_path(fe_states, F, E, nu))
