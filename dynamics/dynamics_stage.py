@@ -23,7 +23,7 @@ from dynamics import plots
 from dynamics import readings as R
 from dynamics.case_response import CaseResponse
 from dynamics.multi_dof import dynamics_part as multi_dof
-from dynamics.response import run_case
+from dynamics.response import run_case, run_cases
 from dynamics.results import DynamicsResult, SourceComparison
 
 #: scalar headline keys copied into summary.json (SI, unit-suffixed)
@@ -40,7 +40,7 @@ HEADLINE_KEYS = (
 
 
 def run_reading(reading: R.Reading) -> CaseResponse:
-    """run_case with histories and the Poincare section (top level: picklable for ctx.map_items)."""
+    """run_case with histories and the Poincare section."""
     return run_case(reading, history=True, poincare=True)
 
 
@@ -119,7 +119,8 @@ def compute(design, inputs, ctx) -> DynamicsResult:
     # the multi-DOF model (if the design asks for it) is built and its step checked before any run
     setup = multi_dof.prepare(design, inputs["excitation"], inputs.get("tca"), readings[R.PHYSICAL])
     names = list(readings)
-    outs = ctx.map_items(run_reading, [readings[n] for n in names], names, desc="readings")
+    # milliseconds each: on threads of this process, not through the run's executor (run_cases)
+    outs = run_cases(run_reading, [readings[n] for n in names], getattr(ctx, "jobs", 1))
     md = None
     if setup is not None:
         ctx.log(f"multi-DOF model: {setup.model.n_dofs} coordinates, {setup.geometry.source}")

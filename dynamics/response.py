@@ -1,6 +1,8 @@
 """Run one case and report its headline numbers (:class:`dynamics.case_response.CaseResponse`, SI)."""
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 from . import model as mdl
 from . import rk4
 from .case_response import CaseResponse
@@ -97,3 +99,19 @@ def run_case(params, settings=None, history=False, poincare=False):
         backlash_crossings_located=sim["backlash_crossings_located"],
         history=sim["history"] if history else None, poincare=sim["poincare"] if poincare else None,
     )
+
+
+def run_cases(fn, cases, threads: int = 1) -> list:
+    """``[fn(case) for case in cases]`` on up to ``threads`` threads of this process.
+
+    The cases of the dynamics and sensitivity stages take milliseconds each (a few 1e5 RK4 steps
+    at 30-40 ns): shipping them to worker processes, which first import the dynamics modules and
+    load numba's cache, and storing each on its own would cost more than integrating them. The
+    kernel releases the GIL (``nogil``), so the threads integrate side by side, and beside the
+    thread that draws the figures of the stages before.
+    """
+    cases = list(cases)
+    if threads <= 1 or len(cases) <= 1:
+        return [fn(c) for c in cases]
+    with ThreadPoolExecutor(max_workers=min(threads, len(cases)), thread_name_prefix="gearpair-case") as pool:
+        return list(pool.map(fn, cases))

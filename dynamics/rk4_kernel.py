@@ -266,7 +266,9 @@ def _flush(row, cnt, sx, sx2, sv2, sF, sF2, skf, skf2, Fmax, Fmin, xmax, xmin, n
     row[W_BACK_IMPACTS] = n_bimp
 
 
-@njit(cache=True)
+# nogil: the stages' figures are drawn in a thread (runner.run) while this integrates, and the
+# dynamics and sensitivity cases run on threads (dynamics.response.run_cases)
+@njit(cache=True, nogil=True)
 def integrate(x0, v0, h, n_steps, m_e, c, F_mean, a, bs, qa, qb, use_q, w, ste_amp, w_e, gamma, b,
               force_kx, split, x_ref, phase_sums, decimate, seg_start, seg_record, poincare_period, hist, segs, poinc):
     """Integrate n_steps RK4 steps of size h from t = 0, state (x0, v0).

@@ -16,7 +16,7 @@ from . import paper_values
 from . import plots
 from . import sensitivity as S
 from dynamics import dynamics_stage
-from .response import run_case
+from .response import run_case, run_cases
 from .results import SensitivityResult
 
 LABEL = {"stiffness": "k(t)", "ste": "e(t)", "backlash": "b"}
@@ -44,8 +44,8 @@ def cases(design, excitation):
 def compute(design, inputs, ctx) -> SensitivityResult:
     readings, items = cases(design, inputs["excitation"])
     keys = [k for k, _ in items]
-    results = ctx.map_items(run_case, [c for _, c in items], [f"{n}:{p}:{f:.6g}" for n, p, f in keys],
-                            desc="sensitivity cases")
+    # milliseconds each: on threads of this process, not through the run's executor (run_cases)
+    results = run_cases(run_case, [c for _, c in items], getattr(ctx, "jobs", 1))
     tables, comparison = {}, {}
     for name in readings:
         sel = [(k[1:], r) for k, r in zip(keys, results) if k[0] == name]

@@ -149,7 +149,8 @@ def _copy(src, dst, n):
         dst[i] = src[i]
 
 
-@njit(cache=True, fastmath=FAST)
+# nogil: the stages' figures are drawn in a thread (runner.run) while this integrates
+@njit(cache=True, nogil=True, fastmath=FAST)
 def integrate(q, v, h, n_steps, w, w_e, gamma, E, a, bs, Gc, Gs, g_const, hc, hs, minv, fm, rows, cols, kv, cv,
               c, b, bqi, bqv, bvi, bvv, seg_start, decimate, hist, segs):
     """Integrate n_steps RK4 steps of size h from t = 0 and the state (q, v) (updated in place).
@@ -442,7 +443,8 @@ def run_one(state, h, pi, pf, a, bs, Gc, Gs, g_const, hc, hs, gamma, minv, fm0, 
             t_next_p = p * T
 
 
-@njit(cache=True, parallel=True, fastmath=FAST)
+# nogil: the stages' figures are drawn in a thread (runner.run) while this integrates
+@njit(cache=True, parallel=True, nogil=True, fastmath=FAST)
 def run_ensemble(runs, chain_ptr, chain_order, worker_ptr, starts, h, pi, pf, a, bs, Gc, Gs, g_const, hc, hs, gamma,
                  minv, fm0, rows, cols, kv, cv, c, b, bqi, bqv, bvi, bvv, stats, poinc, ends):
     """Every chain (worker k takes chain_order[worker_ptr[k]:worker_ptr[k+1]]): chain j holds the runs

@@ -55,7 +55,8 @@ def run_one(x, v, h, pi, pf, m_e, a, bs, qa, qb, use_q, gamma, b, force_kx, spli
     return x_end, v_end
 
 
-@njit(cache=True, parallel=True)
+# nogil: the stages' figures are drawn in a thread (runner.run) while this integrates
+@njit(cache=True, parallel=True, nogil=True)
 def run_ensemble(runs, chain_ptr, chain_order, worker_ptr, x_start, v_start, h, pi, pf, m_e, a, bs, qa, qb,
                  use_q, gamma, b, force_kx, split, stats, poinc):
     """Run every chain: worker k takes the chains chain_order[worker_ptr[k]:worker_ptr[k+1]].
