@@ -13,7 +13,8 @@ from dynamics import readings as R
 from dynamics import dynamics_stage
 from validation import sweep as V
 from dynamics.sweep import sweep_stage
-from dynamics.sweep.runs import RunStore
+from dynamics.sweep import speed_sweep as SW
+from dynamics.sweep.runs import RunStore, round_slices
 from excitation import excitation_stage
 from runner.cache import Cache
 from runner.context import StageContext
@@ -158,3 +159,28 @@ def test_run_store_keeps_a_round_in_one_file(tmp_path):
         got = later.get(k)
         assert np.array_equal(got[0], st) and np.array_equal(got[1], pc)
     assert later.get("absent") is None and RunStore(cache, force=True).get("k3") is None
+
+
+def test_rounds_keep_every_worker_busy():
+    """The default design's plan shape (500 speeds 0.1-1.5 n_res up, down and from equilibrium, 6 x 50 map
+    runs; a run's cost ~ 1 / speed): every run in one round, each chain's slices in consecutive rounds in
+    order, and the rounds dealt to 2 workers by longest processing time (as the ensemble call deals them)
+    take within 1 % of the lower bound max(total / 2, sum over rounds of the costliest chain slice)."""
+    speeds = np.linspace(0.1, 1.5, 500)
+    cost = np.concatenate([1 / speeds] * 3 + [1 / speeds[::10]] * 6)
+    n = len(speeds)
+    chains = [list(range(n)), list(range(2 * n - 1, n - 1, -1))] + [[r] for r in range(2 * n, cost.size)]
+    rounds = round_slices(chains, 20, cost, 2)
+    placed = sorted(r for part in rounds for _j, seg in part for r in seg)
+    assert placed == list(range(cost.size))
+    for j in (0, 1):
+        pieces = [(i, seg) for i, part in enumerate(rounds) for jj, seg in part if jj == j]
+        assert [i for i, _ in pieces] == list(range(len(pieces)))
+        assert [r for _i, seg in pieces for r in seg] == chains[j]
+    makespan, chain_bound = 0.0, 0.0
+    for part in rounds:
+        costs = [float(cost[seg].sum()) for _j, seg in part]
+        order, ptr = SW.deal(costs, 2)
+        makespan += max(sum(costs[k] for k in order[ptr[w]:ptr[w + 1]]) for w in range(2))
+        chain_bound += max([c for (j, _seg), c in zip(part, costs) if j in (0, 1)], default=0.0)
+    assert makespan <= 1.01 * max(cost.sum() / 2, chain_bound)

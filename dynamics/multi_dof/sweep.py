@@ -24,7 +24,7 @@ import numpy as np
 
 from dynamics import model as mdl
 from dynamics.sweep import speed_sweep as SW
-from dynamics.sweep.runs import RunStore
+from dynamics.sweep.runs import RunStore, round_slices
 from runner.sources import source_hashes
 
 from . import kernel as K
@@ -132,22 +132,6 @@ def integrate(models, sdof_models, chains, starts, numerics: SW.Numerics, worker
     return stats, poinc, ends
 
 
-def _slices(chains, rounds):
-    """Per round, (chain index, the runs of that chain in this round): continuation chains are cut into
-    ``rounds`` slices, single runs dealt over the rounds."""
-    out = [[] for _ in range(rounds)]
-    singles = 0
-    for j, chain in enumerate(chains):
-        if len(chain) == 1:
-            out[singles % rounds].append((j, chain))
-            singles += 1
-            continue
-        size = math.ceil(len(chain) / rounds)
-        for k in range(0, len(chain), size):
-            out[k // size].append((j, chain[k:k + size]))
-    return [r for r in out if r]
-
-
 def run_all(models, sdof_models, chains, numerics: SW.Numerics, store: RunStore | None = None, progress=None,
             rounds=20):
     """Integrate every run (cached runs loaded); returns (stats, poincare delta, n_computed, n_cached)."""
@@ -175,7 +159,9 @@ def run_all(models, sdof_models, chains, numerics: SW.Numerics, store: RunStore 
     n_computed = sum(len(c) for c in todo)
     if progress:
         progress(n - n_computed)
-    for part in _slices(todo, max(1, min(rounds, max((len(c) for c in todo), default=1)))):
+    costs = SW.run_steps(sdof_models, numerics)        # the runs' RK4 steps: the SDOF model's windows
+    for part in round_slices(todo, max(1, min(rounds, max((len(c) for c in todo), default=1))), costs,
+                             numba.get_num_threads()):
         runs = [r for _j, seg in part for r in seg]
         local = {r: i for i, r in enumerate(runs)}
         st, pc, ends = integrate([models[r] for r in runs], [sdof_models[r] for r in runs],

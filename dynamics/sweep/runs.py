@@ -17,6 +17,7 @@ import math
 import pickle
 from dataclasses import asdict
 
+import numba
 import numpy as np
 
 from runner import atomic
@@ -94,18 +95,41 @@ class RunStore:
         self.put_many({key: value})
 
 
-def _slices(chains, rounds):
-    """Per round, a list of (chain index, runs of that chain in this round)."""
+def round_slices(chains, rounds: int, costs, workers: int) -> list:
+    """Per round, a list of (chain index, runs of that chain in this round).
+
+    Every continuation chain is cut into ``rounds`` consecutive slices, slice k in round k. The
+    single runs are then dealt, costliest first (``costs``: RK4 steps of each run), to the round
+    whose time grows least, a round taking max(its costliest piece, its total / ``workers``): a
+    round that holds the slow end of a chain (the low speeds, the most steps per run) gets the
+    single runs that keep its other workers busy meanwhile, instead of an equal number of runs
+    in every round (7 % of the default design's sweep was workers waiting for a round's end).
+    """
     out = [[] for _ in range(rounds)]
-    singles = 0
+    total = [0.0] * rounds
+    longest = [0.0] * rounds
+    singles = []
     for j, chain in enumerate(chains):
         if len(chain) == 1:
-            out[singles % rounds].append((j, chain))
-            singles += 1
+            singles.append(j)
             continue
         size = math.ceil(len(chain) / rounds)
         for k in range(0, len(chain), size):
-            out[k // size].append((j, chain[k:k + size]))
+            seg = chain[k:k + size]
+            cost = float(sum(costs[r] for r in seg))
+            out[k // size].append((j, seg))
+            total[k // size] += cost
+            longest[k // size] = max(longest[k // size], cost)
+
+    def span(i, extra=0.0):
+        return max(longest[i], extra, (total[i] + extra) / workers)
+
+    for j in sorted(singles, key=lambda j: -float(costs[chains[j][0]])):
+        cost = float(costs[chains[j][0]])
+        i = min(range(rounds), key=lambda i: (span(i, cost) - span(i), total[i]))
+        out[i].append((j, chains[j]))
+        total[i] += cost
+        longest[i] = max(longest[i], cost)
     return [r for r in out if r]
 
 
@@ -139,7 +163,9 @@ def run_all(models, chains, numerics: SW.Numerics, store: RunStore | None = None
     n_computed = sum(len(c) for c in todo)
     if progress:
         progress(n - n_computed)
-    for part in _slices(todo, max(1, min(rounds, max((len(c) for c in todo), default=1)))):
+    costs = SW.run_steps(models, numerics)
+    for part in round_slices(todo, max(1, min(rounds, max((len(c) for c in todo), default=1))), costs,
+                             numba.get_num_threads()):
         runs = [r for _j, seg in part for r in seg]
         local = {r: i for i, r in enumerate(runs)}
         st, pc = SW.integrate([models[r] for r in runs], [[local[r] for r in seg] for _j, seg in part],
