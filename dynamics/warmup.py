@@ -2,16 +2,17 @@
 
 numba keeps what it compiles on disk (``cache=True``, beside the sources), so a process that
 runs :func:`warm` once leaves every later process a cache to load (0.3 s) instead of a compile
-(about 20 CPU s for the SDOF kernels and 12 for the multi-DOF one in a fresh clone). The runner
+(about 28 CPU s in a fresh clone, 10-12 of them the multi-DOF kernel's). The runner
 calls it in a background process while the stages before these compute (``runner.warmup``); the
 kernels are called with the argument types the stages use, on models integrated over a
 millisecond.
 
 Covered: the SDOF time response (dynamics and sensitivity stages), the SDOF sweep's ensemble
 (sweep stage) and the multi-DOF time response (the dynamics stage of every design with
-[bearings], the default design included). Not covered: the multi-DOF sweep's ensemble, which only
-a design with [dynamics] model = "multi-dof" runs; compiling it here would cost every other
-design 10 CPU s of a core the stages before want.
+[bearings], the default design included; a design without them compiles it for nothing, on the
+core the tca stage leaves idle). Not covered: the multi-DOF sweep's ensemble, which only a design
+with [dynamics] model = "multi-dof" runs; compiling it here would cost every other design the
+CPU of that compile, taken from the stages before.
 """
 from __future__ import annotations
 
