@@ -1,6 +1,7 @@
 """The background warm-up (dynamics/warmup.py) covers every kernel specialisation that the dynamics,
 sensitivity and sweep stages call: after ``warm()`` in one process, a second process running the
-three stages on an empty numba cache otherwise (the warm-up's only) compiles nothing.
+three stages on an empty numba cache otherwise (the warm-up's only) compiles nothing, and the time
+response and the sweep's runs share one specialisation of the integration loop.
 
 Slow tier: the warm-up compiles every kernel from nothing (about 30 CPU s), as in a fresh clone.
 """
@@ -30,8 +31,8 @@ chain_summaries({design!r}, {cache!r}, "report")
 kernels = {{"rk4_kernel.integrate": rk4_kernel.integrate, "rk4_kernel._split_step": rk4_kernel._split_step,
            "rk4_kernel._rk4_direct": rk4_kernel._rk4_direct, "ensemble.run_one": ensemble.run_one,
            "ensemble.run_ensemble": ensemble.run_ensemble, "multi_dof.kernel.integrate": multi_dof_kernel.integrate}}
-print(json.dumps({{name: {{"misses": sum(k.stats.cache_misses.values()), "hits": sum(k.stats.cache_hits.values())}}
-                  for name, k in kernels.items()}}))
+print(json.dumps({{name: {{"misses": sum(k.stats.cache_misses.values()), "hits": sum(k.stats.cache_hits.values()),
+                         "specialisations": len(k.signatures)}} for name, k in kernels.items()}}))
 """
 
 
@@ -49,3 +50,5 @@ def test_the_stages_compile_nothing_after_the_warm_up(tmp_path):
     # the kernels the stages call were loaded from the warm-up's cache (not merely left uncalled)
     for name in ("rk4_kernel.integrate", "ensemble.run_ensemble", "multi_dof.kernel.integrate"):
         assert stats[name]["hits"] >= 1, stats
+    # the time response and every sweep run share one compiled loop (dynamics.sweep.ensemble.SHARED_ARGUMENTS)
+    assert stats["rk4_kernel.integrate"]["specialisations"] == 1, stats

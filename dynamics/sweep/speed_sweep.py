@@ -178,7 +178,7 @@ def integrate(models, chains, starts, numerics: Numerics, workers: int | None = 
     poinc = np.zeros((n, numerics.record_mesh_periods + 1))
     K.run_ensemble(runs, chain_ptr, order, worker_ptr, x0, v0, float(numerics.step_s), pi, pf, m_e, a, bs, qa, qb,
                    use_q, gamma, b, numerics.force_definition == mdl.FORCE_STIFFNESS_TIMES_DISPLACEMENT,
-                   bool(numerics.split_at_backlash), stats, poinc)
+                   bool(numerics.split_at_backlash), *K.SHARED_ARGUMENTS, stats, poinc)
     return stats, poinc
 
 
