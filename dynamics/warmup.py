@@ -2,10 +2,10 @@
 
 numba keeps what it compiles on disk (``cache=True``, beside the sources), so a process that
 runs :func:`warm` once leaves every later process a cache to load (0.3 s) instead of a compile
-(about 28 CPU s in a fresh clone, 10-12 of them the multi-DOF kernel's). The runner
-calls it in a background process while the stages before these compute (``runner.warmup``); the
-kernels are called with the argument types the stages use, on models integrated over a
-millisecond.
+(about 21 CPU s in a fresh clone, bench/bench_pipeline.py's first line; some 10 of them the
+multi-DOF kernel's). The runner calls it in a background process while the stages before these
+compute (``runner.warmup``); the kernels are called with the argument types the stages use, on
+models integrated over a millisecond.
 
 Covered: the SDOF time response (dynamics and sensitivity stages), the SDOF sweep's ensemble
 (sweep stage) and the multi-DOF time response (the dynamics stage of every design with
