@@ -19,10 +19,11 @@ from excitation import excitation_stage
 from runner.cache import Cache
 from runner.context import StageContext
 
-from conftest import ROOT, write_variant
+from conftest import ROOT, edit_toml, write_variant
 from test_dynamics_stage import InlineContext
 
-HX1 = (ROOT / "designs" / "hx1.toml").read_text()          # paper Table 2 stiffness: no FE
+# HX1 on the paper's Table 2 stiffness: no FE stage before the sweep
+HX1 = edit_toml((ROOT / "designs" / "hx1.toml").read_text(), "excitation", "stiffness_source", '"paper-table2"')
 
 
 def test_linear_oscillator_matches_closed_form_frequency_response():
