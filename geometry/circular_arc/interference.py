@@ -397,8 +397,8 @@ def cut_back_gear_coast(gp, phi_mid: float, fine: dict, log=None):
 def clearance_after_coast_cut_back(gp, phi_ref: float, sections: dict, log=None):
     """:func:`pair_clearance`, and where what interferes is the pinion sweeping into the gear's
     coast side (:func:`is_coast_side`), again after :func:`cut_back_gear_coast`. Returns
-    (clearance, the pair, its sections as sampled here): the tca stage and the layout search
-    both check a pair so."""
+    (clearance, the pair, its sections as sampled here): the tca stage checks a pair so (the
+    layout search does not cut back: it reports such a layout as "coast side")."""
     c = pair_clearance(gp, phi_ref, sections=sections)
     if interferes(c) and is_coast_side(c.where):
         gp, sections = cut_back_gear_coast(gp, phi_ref, sections, log)

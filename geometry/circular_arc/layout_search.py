@@ -192,19 +192,19 @@ def check_solids(base_text, c: Candidate, folder, fillets=FILLETS) -> Candidate:
             c.status = f"solids: {exc}"[:120]
             return c
         a, b = tca.engagement_window(gp)
-        cl, gp, sections = interference.clearance_after_coast_cut_back(gp, 0.5 * (a + b), sections)
-        if gp.coast_cutback2:
-            c.notes.append(f"gear coast cut back up to {1e3 * max(t for _, t in gp.coast_cutback2):.2f} mrad")
-            try:                       # the tooth it leaves, as the tca stage checks it
-                c.tip_gear_mm = feasibility.check_gear_pointed(gp, sections["gear"]) * 1e3
-            except GeometryError as exc:
-                c.status = f"solids after the coast cut-back: {exc}"[:120]
-                return c
+        # not cut back here (interference.clearance_after_coast_cut_back): a layout whose pinion
+        # sweeps into the gear's coast side keeps no coast backlash where the tca stage would cut it,
+        # and its passes cost 35-45 s a candidate; the search ranks the layouts that need none
+        cl = interference.pair_clearance(gp, 0.5 * (a + b), sections=sections)
         c.min_clearance_mm = cl.min_clearance_m * 1e3
         if not interference.interferes(cl):
             c.values, c.status = vals, "ok"
             return c
         c.notes.append(f"fillet {f:g} m_n: {interference.describe(cl)}")
+        if interference.is_coast_side(cl.where):
+            c.status = ("coast side: the tca stage would cut the gear's coast back "
+                        f"({interference.describe(cl)})")[:120]
+            return c                   # a smaller fillet cannot help
         if "root fillet" not in (cl.where.get("gear_region"), cl.where.get("pinion_region")):
             c.status = f"interferes away from the root fillets ({interference.describe(cl)})"[:120]
             return c                   # a smaller fillet cannot help
@@ -337,7 +337,7 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     cands = search(a.design, a.target_engagement_deg, a.tolerance_deg, jobs=a.jobs)
     print(table(cands))
-    checked = sum(c.status == "ok" or c.status.startswith(("solids", "interferes")) for c in cands)
+    checked = sum(c.status == "ok" or c.status.startswith(("solids", "interferes", "coast side")) for c in cands)
     print(f"layout search: {len(cands)} layouts, {checked} with solids and interference checked "
           f"(best first, until {SOLID_CHECKS} pass or {MAX_SOLID_CHECKS} are checked; the others, "
           f"status 'window ok', have their solids deferred), "
