@@ -19,6 +19,7 @@ import pytest
 from design.loader import load_design
 from geometry.circular_arc import interference, solids, tca
 from geometry.circular_arc.from_design import pair_geometry
+from geometry.errors import GeometryError
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -81,8 +82,8 @@ def test_a_pair_clear_of_its_coast_side_is_not_cut():
 
 
 def test_a_cut_back_is_checked_and_carried_by_the_geometry():
-    gp, _, _ = _pair("paper")
+    gp = pair_geometry(load_design(str(ROOT / "designs" / "paper.toml")))
     z = tuple((0.001 * k, 0.001) for k in range(3))
     assert replace(gp, coast_cutback2=[list(p) for p in z]).coast_cutback2 == z      # lists become tuples
-    with pytest.raises(Exception, match="coast_cutback2"):
+    with pytest.raises(GeometryError, match="coast_cutback2"):
         replace(gp, coast_cutback2=((0.0, -0.01),))

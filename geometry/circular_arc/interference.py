@@ -226,18 +226,18 @@ def is_coast_side(where: dict) -> bool:
 def coast_cutback(gp, phi_ref: float, sections: dict, delta2: float = 0.0,
                   angles_per_pitch: int = ANGLES_PER_PITCH, reach_m: float = REACH_M) -> tuple:
     """How far the gear's coast side must be turned into its tooth, station by station, for the
-    pinion's coast flank to sweep past it over one mesh period: ((z [m], angle [rad]), ...) at the
-    gear's section stations, () where nothing of the pinion's coast flank enters the gear's coast
-    flank or tip chamfer.
+    pinion (``PINION_SWEEPING``) to sweep past it over one mesh period: ((z [m], angle [rad]), ...)
+    at the gear's section stations, () where nothing of it enters the gear's coast flank or tip
+    chamfer (``GEAR_CUT``).
 
     The gear's coast flank is its thinnest station's conjugate profile carried along the face
     (:func:`geometry.circular_arc.solids._carried_sections`); at other stations the conjugate
     profile's shape differs, and near the tip the carried one can stand where the pinion's coast
-    flank passes (S = 110 deg, b2 = 60 deg: 0.39 mm into the gear's tip chamfer). The points of the
-    pinion's coast flank, tip and tip chamfers (``PINION_SWEEPING``) are placed at ``CUTBACK_SUBSTEPS`` angles per coarse step, each point that
-    is inside the gear's coast flank or tip chamfer asks for its depth over its radius (plus
-    ``CUTBACK_MARGIN_M``) at its own station and the two beside it; the solid the cut-back gives is
-    checked again by :func:`pair_clearance` (the caller's)."""
+    flank passes (S = 110 deg, b2 = 60 deg: 0.39 mm into the gear's tip chamfer). The pinion's
+    points are placed at ``CUTBACK_SUBSTEPS`` angles per coarse step against the gear, and the
+    gear's coast points against the pinion; each point found inside asks for its depth over its
+    radius (plus ``CUTBACK_MARGIN_M``) at its own station and the two beside it. The solid the
+    cut-back gives is checked again by the caller (:func:`cut_back_gear_coast`)."""
     mem = {w: _Member(gp, w, sections[w]) for w in ("pinion", "gear")}
     p, g = mem["pinion"], mem["gear"]
     Xp = p.pts[np.isin(p.reg, PINION_SWEEPING)]
@@ -365,8 +365,8 @@ CUTBACK_PASSES, CUTBACK_DONE_M = 12, 1e-6
 
 def cut_back_gear_coast(gp, phi_mid: float, fine: dict, log=None):
     """The pair with its gear's coast side turned into the tooth where the pinion sweeps into it
-    (:func:`coast_cutback`), and the check's sections of it;
-    the pair as it is where nothing enters (every shipped design).
+    (:func:`coast_cutback`), and the check's sections of it; the pair as it is where nothing enters
+    (every shipped design).
 
     A turn moves the helical flank less far along its normal than the depth it was asked for
     (``r |n . e_phi|`` per radian, not ``r``), so each pass after the first divides what is still
@@ -389,7 +389,7 @@ def cut_back_gear_coast(gp, phi_mid: float, fine: dict, log=None):
         gp = replace(gp, coast_cutback2=tuple(zip(z.tolist(), total.tolist())))
         if log is not None:
             log(f"gear coast flank cut back where the pinion sweeps it: up to {1e3 * total.max():.3f} mrad "
-                    f"at {int(np.sum(total > 0))} of {len(z)} stations")
+                f"at {int(np.sum(total > 0))} of {len(z)} stations")
         fine = dict(fine, gear=solids.tooth_sections(gp, "gear", N_SECTIONS, N_PROFILE))
     return gp, fine
 

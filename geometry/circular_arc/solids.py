@@ -301,7 +301,10 @@ def _carried_flanks(gp: GearPairGeometry, which: str, n_sections: int, u_span: f
         raise GeometryError(f"{which}: the drive flank does not reach the mid-depth radius {r_mid:.6g} m at every station")
     coast_K, a_dK, _ = thinnest_conjugate_coast(gp, which, u_span, du)
     turn = a_d - a_dK
-    if gp.coast_cutback2:                        # into the tooth, as the backlash thinning turns it
+    if gp.coast_cutback2:
+        # into the tooth: in these sections that is against the sense in which gear_coast_flank turns
+        # the envelope by the backlash (with that sense the S = 110 deg interference grew pass by
+        # pass; tests/test_geometry_coast_cutback.py checks the tooth thinner at the cut stations)
         zc, ac = np.asarray(gp.coast_cutback2, float).T
         turn = turn - surfaces._gear_thinning_sign(gp) * np.interp(z, zc, ac)
     coast = _CarriedFlank.of(coast_K, z, turn, md["coast"])

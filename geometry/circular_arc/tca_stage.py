@@ -100,8 +100,8 @@ def _interference_advice(where) -> str:
 def check_interference(design, gp, phi_mid, sections, ctx=None):
     """Full-pair clearance over one mesh period, with the gear's coast side cut back first where
     that is what interferes (:func:`geometry.circular_arc.interference.clearance_after_coast_cut_back`);
-    DesignError (exit 2) where the teeth
-    interfere. Returns (clearance, the pair, the check's sections of it)."""
+    DesignError (exit 2) where the teeth still interfere. Returns (clearance, the pair, the
+    check's sections of it)."""
     c, gp, sections = interference.clearance_after_coast_cut_back(gp, phi_mid, sections,
                                                                   ctx.log if ctx is not None else None)
     if interference.interferes(c):
