@@ -80,6 +80,13 @@ def _ratio(numerator, denominator, factor: float) -> Callable:
     return getter
 
 
+def _coupled_members(run: Run) -> tuple:
+    """The members whose multi-tooth body coupled the teeth in the LTCA (``ltca.coupling`` holds
+    one entry per such member)."""
+    coupling = run.value("ltca", "coupling")
+    return (", ".join(m for m in ("pinion", "gear") if m in coupling) or "none",)
+
+
 def _field_default(section, key: str):
     return next(f.default for f in section.fields if f.key == key)
 
@@ -182,6 +189,7 @@ ROWS = (
         _ratio(("tca", "nominal_force_N"), ("ltca", "superposed_mean_N_per_m"), 1e6), "{:.1f}",
         "tca.nominal_force_N / ltca.superposed_mean_N_per_m",
         f"{_PAPER_FORCE_N / PAPER['mesh_stiffness_mean_N_per_m'] * 1e6:.2f} (= {_PAPER_FORCE_N:.0f} N / a0)"),
+    Row("LTCA members coupled through their bodies", "-", _coupled_members, "{}", "ltca.coupling"),
     Row("LTCA loaded pairs min-max", "-", _get(("ltca", "pairs_loaded_min", None), ("ltca", "pairs_loaded_max", None)),
         "{}-{}", "ltca.pairs_loaded_min/max"),
     Row("LTCA peak pressure", "MPa", _get(("ltca", "max_pressure_Pa", 1e-6)), "{:.0f}", "ltca.max_pressure_Pa"),

@@ -33,7 +33,7 @@ KEYS = {
                   "stiffness_min_N_per_m", "stiffness_max_N_per_m"},
     "ltca": {"superposed_mean_N_per_m", "mesh_stiffness_secant_mean_N_per_m", "superposition_ratio",
              "mesh_stiffness_tangent_mean_N_per_m", "tangent_superposition_ratio", "pairs_loaded_min",
-             "pairs_loaded_max", "max_pressure_Pa", "max_pressure_over_hertz"},
+             "pairs_loaded_max", "max_pressure_Pa", "max_pressure_over_hertz", "coupling"},
 }
 
 
@@ -84,6 +84,7 @@ def test_the_cells_are_the_runs_values_and_a_missing_stage_prints_a_dash(tmp_pat
             assert abs(g - v) <= 5e-3 * abs(v), (label, g, v)
     assert rows["FE positions in contact / with edge contact, of all"][0] == (
         f"{st['positions_in_contact']} / {st['positions_edge_contact']} of {st['positions']}")
+    assert rows["LTCA members coupled through their bodies"][0] == "pinion"   # designs/paper.toml's coupling_members
     assert "gear tip" in rows["Hertz ellipse cut by the edges, mean / max (worst edge)"][0]
     assert _numbers(rows["engagement (pinion rotation, meshing-in to meshing-out)"][1]) == [97.09]
     # the second run has no ltca stage: every ltca row says so, and F / k too (it needs ltca's k)
