@@ -134,8 +134,9 @@ def compute(design, inputs, ctx):
     # profile coordinate: arc length along the normal profile from the design contact curve
     prof1, prof2 = cs.params[:, 1] * gp.rho1, cs.params[:, 3] * gp.rho2
     fe_phi = tca.fe_positions(gp, design.fe.positions, span)
-    # the check on its own, finer profile sampling: at the solids' 25 points per flank it read the
-    # working contact of HX1 at -88 um instead of about 0 (at 41: -0.07 um)
+    # the check on its own, finer profile sampling: at the solids' 25 points per flank the working
+    # contact read -0.088 um on HX1 and -0.31 um on the default (at 41: -0.066 and -0.13 um, about 0 as
+    # it should; not -88 um, as this comment once said: a mm/um slip, docs/geometry.md)
     fine = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE) for w in ("pinion", "gear")}
     ctx.log("interference check: every pinion tooth against every gear tooth over one mesh period")
     clearance, gp, _ = check_interference(design, gp, float(0.5 * (a + b)), fine, ctx)
