@@ -1,0 +1,70 @@
+"""The convergence report of CalculiX's whole-mesh runs (validation.calculix_ltca_convergence) from
+records: the extrapolated rotation of a sequence with a known limit, the verdict against ours,
+an angle out of the asymptotic range said to be so, and runs of different CalculiX models refused."""
+import json
+import re
+
+import pytest
+
+from validation.calculix_ltca_convergence import check_same_model, load_runs, report
+
+DESIGN = "designs/spur-iso.toml"
+B_M = 0.1273528e-3  # spur-iso's smallest Hertz half-width [m] (h = 9 b = 1.146 mm is its default size)
+
+
+def _angle(index, factor, rotation, ours=272.5e-6, band=1e-3):
+    return dict(design="spur-iso", index=index, phi_deg=-1.5587504416681697 - index, torque_N_m=200.0, labels=[0],
+                rotation_ours_rad=ours, rotation_ours_independent_rad=270.7e-6, rotation_ccx_rad=rotation,
+                rotation_unloaded_rad=0.0, gear_teeth_independent=False,
+                ccx=dict(dofs=int(1e5 / factor), ccx_s=100.0, ccx_cpu_s=90.0),
+                sizes=dict(h_contact_m=factor * B_M, band_m=band, h_max_m=0.012, growth=0.15))
+
+
+def _write(tmp_path, name, *angles):
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps(dict(design="spur-iso", design_hash="x", overrides=[], angles=list(angles))))
+    return path
+
+
+def _power_law(factor, f0=275e-6, c=-4.0e-6, p=1.5):
+    return f0 + c * factor ** p
+
+
+def test_a_known_limit_is_extrapolated_and_scored(tmp_path):
+    files = [_write(tmp_path, f"run{k}", _angle(24, f, _power_law(f)), _angle(8, f, 2 * _power_law(f)))
+             for k, f in enumerate((9.0, 5.0, 3.5))]
+    md = report(DESIGN, files)
+    rows = re.findall(r"^\| (\d+) \| [-\d.]+ \| 3 \| ([\d.]+) \| ([\d.]+) \| .*\| ([\d.]+) \| [\d.]+ \| (\w+) \|$", md,
+                      re.M)
+    assert [r[0] for r in rows] == ["8", "24"]
+    by_index = {r[0]: r for r in rows}
+    assert float(by_index["24"][1]) == pytest.approx(1.5, abs=2e-3)
+    assert float(by_index["24"][2]) == pytest.approx(275.0, abs=0.02)       # urad
+    assert float(by_index["24"][3]) == pytest.approx(272.5 / 275.0, abs=2e-4)
+    assert by_index["24"][4] == "yes"                                       # 0.991: within 2 %
+    assert float(by_index["8"][2]) == pytest.approx(550.0, abs=0.04)
+    assert by_index["8"][4] == "no"                                         # 272.5 / 550
+
+
+def test_two_sizes_take_the_order_observed_at_the_other_angle(tmp_path):
+    files = [_write(tmp_path, "a", _angle(24, 9.0, _power_law(9.0)), _angle(8, 9.0, _power_law(9.0, p=1.5))),
+             _write(tmp_path, "b", _angle(24, 5.0, _power_law(5.0)), _angle(8, 5.0, _power_law(5.0, p=1.5))),
+             _write(tmp_path, "c", _angle(24, 3.5, _power_law(3.5)))]
+    md = report(DESIGN, files)
+    row = re.search(r"^\| 8 \| [-\d.]+ \| 2 \| ([\d.]+) \(assumed\) \| ([\d.]+) \|", md, re.M)
+    assert float(row.group(1)) == pytest.approx(1.5, abs=2e-3)
+    assert float(row.group(2)) == pytest.approx(275.0, abs=0.02)
+
+
+def test_a_non_monotone_sequence_gets_no_verdict(tmp_path):
+    files = [_write(tmp_path, f"run{k}", _angle(24, f, r)) for k, (f, r) in
+             enumerate(((9.0, 248e-6), (5.0, 262e-6), (3.5, 258e-6)))]
+    md = report(DESIGN, files)
+    assert "not in the asymptotic range: the differences change sign" in md
+    assert re.search(r"^\| 24 \| .*\| no verdict \|$", md, re.M)
+
+
+def test_runs_of_different_calculix_models_are_not_mixed(tmp_path):
+    files = [_write(tmp_path, "a", _angle(24, 9.0, 248e-6)), _write(tmp_path, "b", _angle(24, 5.0, 262e-6, band=2e-3))]
+    with pytest.raises(ValueError, match="band_m"):
+        check_same_model(load_runs(files, "spur-iso")[24])

@@ -1,0 +1,227 @@
+"""CalculiX's whole-mesh pinion rotation (validation.calculix_ltca) on a sequence of contact-path
+element sizes, extrapolated to zero size (Richardson, Roache's GCI: validation.convergence) and
+set against our LTCA (issue 19, item 6: within 2 %).
+
+    python -m validation.calculix_ltca_convergence designs/spur-iso.toml
+
+reads the records of ``python -m validation.calculix_ltca`` runs of the design (default: every
+``results/validation/calculix_ltca*/<design>*.json``), groups them by LTCA angle index and writes
+results/validation/calculix_ltca_convergence.md: per angle the meshes (size on the contact paths,
+its multiple of the Hertz half-width, the ``--factor`` of the run, DOFs, CalculiX's rotation, wall
+and CPU time), the observed order and extrapolated rotation from the three finest sizes (two sizes:
+the order observed at another angle of the design, stated, with the extrapolation at p = 1 and 2
+beside it), the GCI, and ours coupled and independent against the extrapolation. Runs of one angle
+must share every CalculiX setting but the size on the paths (pairs, torque, band, far field,
+growth, start, gear body); a record of a size already given is listed and left out of the
+extrapolation (the earlier one counts). Ratios are of the elastic rotation, the rotation less the
+kinematic TE of the design's modification, as in calculix_ltca.md.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from design.loader import load_design
+from geometry import gear_types
+from runner.atomic import write_text
+from validation.calculix_ltca import TOLERANCE, sizes_for
+from validation.convergence import richardson
+
+ROOT = Path(__file__).resolve().parent.parent
+#: CalculiX settings that must agree between the runs of one angle (record keys; sizes apart)
+#: (records written before a key existed hold its default)
+SAME = {"labels": None, "torque_N_m": None, "rotation_unloaded_rad": 0.0, "gear_teeth_independent": False}
+SAME_SIZES = ("band_m", "h_max_m", "growth")
+#: the orders beside the assumed one for an angle of two sizes
+ORDER_BAND = (1.0, 2.0)
+
+
+def hertz_half_width(design) -> float:
+    """The size [m] that ``--factor`` multiplies: the smallest Hertz half-width at the design load
+    (:func:`validation.calculix_ltca.sizes_for` at factor 1)."""
+    pair = gear_types.from_design(design)
+    ns = argparse.Namespace(factor=1.0, band_mm=None, size_max_mm=None, growth=None)
+    return sizes_for(design, pair, ns).h_contact
+
+
+def load_runs(paths, design_name: str) -> dict:
+    """{angle index: [run, ...]} of the records files ``paths`` of design ``design_name``, each run
+    its angle record with ``file`` (the records file) added, in the order of ``paths``."""
+    runs = {}
+    for path in paths:
+        data = json.loads(Path(path).read_text())
+        if data["design"] != design_name:
+            continue
+        for rec in data["angles"]:
+            runs.setdefault(int(rec["index"]), []).append(
+                dict(rec, file=str(path), design_hash=data.get("design_hash"), overrides=data.get("overrides", [])))
+    return runs
+
+
+def check_same_model(runs) -> None:
+    """Raise ValueError unless ``runs`` (one angle) differ in the size on the contact paths alone."""
+    a = runs[0]
+    for r in runs[1:]:
+        bad = [k for k, v in SAME.items() if r.get(k, v) != a.get(k, v)] + [k for k in SAME_SIZES if r["sizes"][k] != a["sizes"][k]]
+        bad += ["overrides"] if list(r["overrides"]) != list(a["overrides"]) else []
+        bad += ["phi_deg"] if not math.isclose(r["phi_deg"], a["phi_deg"], abs_tol=1e-9) else []
+        if bad:
+            raise ValueError(f"angle {a['index']}: {r['file']} and {a['file']} differ in {', '.join(bad)}")
+
+
+def command(design_path, r, factor: float) -> str:
+    """The ``validation.calculix_ltca`` options that give run ``r``'s CalculiX model at its angle."""
+    sets = "".join(f" --set '{s}'" for s in r["overrides"])
+    return (f"python -m validation.calculix_ltca {design_path}{sets} --index {r['index']} --factor {factor:g} "
+            "--no-single --threads 1")
+
+
+def angle_section(design_path, runs, b_m: float, assumed_order: float | None) -> tuple[list, dict]:
+    """Markdown lines of one angle and its summary (the extrapolation and the ratios)."""
+    check_same_model(runs)
+    theta0 = runs[0]["rotation_unloaded_rad"]
+    used, seen = [], set()
+    for r in runs:
+        h = round(r["sizes"]["h_contact_m"], 12)
+        if h not in seen:
+            seen.add(h)
+            used.append(r)
+    used = sorted(used, key=lambda r: r["sizes"]["h_contact_m"])[:3]
+    latest = runs[-1]
+    ours, indep = latest["rotation_ours_rad"], latest["rotation_ours_independent_rad"]
+    spread = max(abs(r["rotation_ours_rad"] / ours - 1.0) for r in runs)
+    a = runs[0]
+    lines = [f"## Angle index {a['index']}: pinion at {a['phi_deg']:.3f} deg, pairs {a['labels']}, "
+             f"{a['torque_N_m']:g} N m", "",
+             "| h on the paths [mm] | h / Hertz half-width (`--factor`) | DOFs | CalculiX rotation [urad] "
+             "| CalculiX / ours coupled | wall (CPU) [s] | in the extrapolation | records |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in sorted(runs, key=lambda r: -r["sizes"]["h_contact_m"]):
+        h = r["sizes"]["h_contact_m"]
+        lines.append(f"| {1e3 * h:.3f} | {h / b_m:.2f} | {r['ccx']['dofs']} | {1e6 * r['rotation_ccx_rad']:.2f} "
+                     f"| {(r['rotation_ccx_rad'] - theta0) / (ours - theta0):.4f} "
+                     f"| {r['ccx']['ccx_s']:.0f} ({r['ccx']['ccx_cpu_s']:.0f}) | {'yes' if r in used else 'no'} "
+                     f"| {Path(r['file']).relative_to(ROOT) if Path(r['file']).is_relative_to(ROOT) else r['file']} |")
+    hs = [r["sizes"]["h_contact_m"] for r in used]
+    fs = [r["rotation_ccx_rad"] - theta0 for r in used]
+    summary = dict(index=a["index"], phi_deg=a["phi_deg"], n=len(used), ours=ours, indep=indep, theta0=theta0)
+    lines += ["", "Commands that build each run's CalculiX model (with `--timeout 5400 --out DIR --stem NAME`, the "
+              "records copied to the file listed; a run made by `--angles 2` without `--no-single` has the same "
+              "all-pairs model):", ""]
+    lines += [f"    {command(design_path, r, r['sizes']['h_contact_m'] / b_m)}"
+              for r in sorted(runs, key=lambda r: -r["sizes"]["h_contact_m"])]
+    lines.append("")
+    if len(used) < 2:
+        lines.append(f"One size only: no extrapolation. Ours coupled {1e6 * ours:.2f} urad.")
+        return lines + [""], summary
+    if len(used) == 3:
+        res = richardson(hs, fs)
+        how = "observed from the three sizes"
+    elif assumed_order is not None:
+        res = richardson(hs, fs, order=assumed_order)
+        how = f"assumed: the order observed at the other angle ({assumed_order:.3f}); GCI safety factor 3"
+    else:
+        lines.append("Two sizes and no observed order elsewhere to assume: no extrapolation.")
+        return lines + [""], summary
+    summary.update(res=res)
+    if not res.asymptotic:
+        lines += [f"Richardson: {res.note}; no extrapolated rotation, no verdict.", ""]
+        return lines, summary
+    f0 = res.extrapolated + theta0
+    r_c, r_i = (ours - theta0) / res.extrapolated, (indep - theta0) / res.extrapolated
+    summary.update(f0=f0, ratio=r_c, ratio_indep=r_i)
+    lines += [f"- order p = {res.order:.3f} ({how})",
+              f"- extrapolated CalculiX rotation {1e6 * f0:.2f} urad; GCI of the finest mesh "
+              f"{100 * res.gci_fine:.2f} % (band {1e6 * (res.error_band[0] + theta0):.2f} .. "
+              f"{1e6 * (res.error_band[1] + theta0):.2f} urad)"
+              + (f"; asymptotic-range check GCI32 / (r21^p GCI21) = {res.asymptotic_ratio:.3f} (1 in the "
+                 "asymptotic range)" if len(used) == 3 else ""),
+              f"- ours coupled {1e6 * ours:.2f} urad, independent teeth {1e6 * indep:.2f} urad"
+              + (f" (the records' ours agree within {100 * spread:.3f} %)" if len(runs) > 1 else ""),
+              f"- ours coupled / extrapolated CalculiX = {r_c:.4f}, independent / extrapolated = {r_i:.4f}",
+              f"- verdict: ours coupled is {'within' if abs(r_c - 1) <= TOLERANCE else 'NOT within'} "
+              f"{100 * TOLERANCE:.0f} % of CalculiX's extrapolated rotation ({100 * (r_c - 1):+.2f} %)"
+              + f"; of every rotation in the finest mesh's GCI band: "
+              f"{'yes' if all(abs((ours - theta0) / x - 1) <= TOLERANCE for x in res.error_band) else 'no'}"]
+    if res.order_assumed:
+        alt = [richardson(hs, fs, order=p) for p in ORDER_BAND]
+        lines.append("- the extrapolation at other assumed orders: "
+                     + ", ".join(f"p = {p:g}: {1e6 * (x.extrapolated + theta0):.2f} urad (ours / it "
+                                 f"{(ours - theta0) / x.extrapolated:.4f})" for p, x in zip(ORDER_BAND, alt)))
+    return lines + [""], summary
+
+
+def report(design_path, paths) -> str:
+    """results/validation/calculix_ltca_convergence.md of the design file ``design_path`` from the
+    records files ``paths``."""
+    design = load_design(design_path)
+    b_m = hertz_half_width(design)
+    runs = load_runs(paths, design.name)
+    if not runs:
+        raise ValueError(f"no records of {design.name} in {', '.join(map(str, paths))}")
+    head = [f"# CalculiX on the whole mesh, converged: {design.name} (issue 19, item 6)", "",
+            "CalculiX's pinion rotation under the design torque (validation.calculix_ltca: every pair at the "
+            "angle in contact in one CalculiX 2.20 model of the multi-tooth bodies) on a sequence of element "
+            "sizes h on the contact paths (everything else the same), extrapolated to h -> 0 by Richardson "
+            "(observed order from three sizes, refinement ratios not constant) with Roache's grid convergence "
+            "index (safety factor 1.25; 3 with an assumed order), validation/convergence.py; against our LTCA "
+            "at the same angle, coupled (the design as it is) and with independent teeth. "
+            f"Hertz half-width that `--factor` multiplies: {1e3 * b_m:.4f} mm. Wall and CPU times as each run "
+            "recorded them, on the machine it ran on (shared; the wall time is what the run waited). Generated "
+            f"by `python -m validation.calculix_ltca_convergence {design_path}` from the records listed.", ""]
+    sections, order = {}, None
+    three = [i for i in sorted(runs) if len({round(r["sizes"]["h_contact_m"], 12) for r in runs[i]}) >= 3]
+    for i in three + [i for i in sorted(runs) if i not in three]:
+        sections[i] = angle_section(design_path, runs[i], b_m, order if i not in three else None)
+        res = sections[i][1].get("res")
+        if order is None and res is not None and res.asymptotic and not res.order_assumed:
+            order = res.order
+    body = [line for i in sorted(sections) for line in sections[i][0]]
+    summaries = [sections[i][1] for i in sorted(sections)]
+    verdict = ["## Summary", "",
+               "| angle index | pinion angle [deg] | sizes | order | extrapolated CalculiX [urad] | GCI "
+               "| ours coupled [urad] | ours independent [urad] | coupled / extrapolated | independent / extrapolated "
+               "| within 2 % |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s in summaries:
+        res = s.get("res")
+        if res is None or not res.asymptotic:
+            verdict.append(f"| {s['index']} | {s['phi_deg']:.3f} | {s['n']} | "
+                           f"{res.note if res else 'no extrapolation'} | | | {1e6 * s['ours']:.2f} "
+                           f"| {1e6 * s['indep']:.2f} | | | no verdict |")
+            continue
+        verdict.append(f"| {s['index']} | {s['phi_deg']:.3f} | {s['n']} | {res.order:.3f}"
+                       f"{' (assumed)' if res.order_assumed else ''} | {1e6 * s['f0']:.2f} "
+                       f"| {100 * res.gci_fine:.2f} % | {1e6 * s['ours']:.2f} | {1e6 * s['indep']:.2f} "
+                       f"| {s['ratio']:.4f} | {s['ratio_indep']:.4f} "
+                       f"| {'yes' if abs(s['ratio'] - 1) <= TOLERANCE else 'no'} |")
+    return "\n".join(head + body + verdict) + "\n"
+
+
+def default_records(design_name: str) -> list:
+    """Every stored records file of the design's ``validation.calculix_ltca`` runs with the gear
+    body as shipped (results/validation/calculix_ltca*/<design>*.json, the gear-independent
+    diagnostic left out), sorted by path."""
+    found = sorted((ROOT / "results" / "validation").glob(f"calculix_ltca*/{design_name}*.json"))
+    return [p for p in found if "gear_independent" not in p.parent.name]
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m validation.calculix_ltca_convergence",
+                                description=__doc__.split("\n\n")[0])
+    p.add_argument("design", help="design file (TOML)")
+    p.add_argument("--records", nargs="*", help="records files of validation.calculix_ltca runs (default: "
+                   "results/validation/calculix_ltca*/<design>*.json but the gear-independent ones)")
+    p.add_argument("--out", default=str(ROOT / "results" / "validation" / "calculix_ltca_convergence.md"))
+    args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    name = load_design(args.design).name
+    paths = args.records if args.records else default_records(name)
+    write_text(Path(args.out), report(args.design, paths))
+    print(f"written: {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
