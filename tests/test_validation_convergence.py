@@ -25,8 +25,7 @@ def test_the_order_and_limit_of_a_power_law_are_recovered(f0, c, p):
     f1 = f0 + c * min(H) ** p
     # the GCI of an exact power law is the safety factor times the finest value's true relative error
     assert r.gci_fine == pytest.approx(SAFETY_THREE * abs(f1 - f0) / abs(f1), rel=1e-9)
-    # and the asymptotic-range check GCI32 / (r21^p GCI21) is f1 / f2 exactly
-    assert r.asymptotic_ratio == pytest.approx(f1 / (f0 + c * sorted(H)[1] ** p), rel=1e-9)
+    assert richardson(H, f, min_order=0.9 * p).asymptotic
 
 
 def test_the_order_of_the_three_sizes_does_not_matter():
@@ -41,7 +40,6 @@ def test_two_sizes_with_the_true_order_assumed_give_the_limit():
     assert r.asymptotic and r.order_assumed and r.order == 2.0
     assert r.extrapolated == pytest.approx(270.0, rel=1e-12)
     assert r.gci_fine == pytest.approx(SAFETY_TWO * abs(f[1] - 270.0) / f[1], rel=1e-9)
-    assert math.isnan(r.asymptotic_ratio)
 
 
 def test_a_wrongly_assumed_order_misses_the_limit_by_the_richardson_formula():
@@ -60,6 +58,14 @@ def test_a_sequence_out_of_the_asymptotic_range_says_so(f, why):
     assert r.note.startswith("not in the asymptotic range") and why in r.note
     assert all(math.isnan(x) for x in (r.order, r.extrapolated, r.gci_fine))
     assert math.isnan(observed_order(H, f))
+
+
+def test_an_order_below_the_least_the_method_can_have_is_not_taken():
+    f = _power_law(331.6, -73.0, 0.3)  # the slow approach of a contact narrower than the elements
+    loose, strict = richardson(H, f), richardson(H, f, min_order=1.0)
+    assert loose.asymptotic and loose.order == pytest.approx(0.3, rel=1e-9)
+    assert not strict.asymptotic and "observed order 0.300 below 1" in strict.note
+    assert math.isnan(strict.extrapolated)
 
 
 def test_a_non_monotone_sequence_is_not_extrapolated_with_an_assumed_order_either():

@@ -37,6 +37,12 @@ SAME = {"labels": None, "torque_N_m": None, "rotation_unloaded_rad": 0.0, "gear_
 SAME_SIZES = ("band_m", "h_max_m", "growth")
 #: the orders beside the assumed one for an angle of two sizes
 ORDER_BAND = (1.0, 2.0)
+#: an observed order below this is taken as not in the asymptotic range (validation.convergence):
+#: the rotation under a given torque is the compliance, an energy quantity, which a converging FE
+#: method in its asymptotic range approaches at least at first order; slower is the logarithmic
+#: approach of a contact zone narrower than the elements, and the extrapolation would lie more
+#: than 1 / (r - 1) (2.3 at r = 1.43) times the last change beyond the finest value
+MIN_ORDER = 1.0
 
 
 def hertz_half_width(design) -> float:
@@ -108,27 +114,31 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None) ->
     hs = [r["sizes"]["h_contact_m"] for r in used]
     fs = [r["rotation_ccx_rad"] - theta0 for r in used]
     summary = dict(index=a["index"], phi_deg=a["phi_deg"], n=len(used), ours=ours, indep=indep, theta0=theta0)
-    lines += ["", "Commands that build each run's CalculiX model (with `--timeout 5400 --out DIR --stem NAME`, the "
-              "records copied to the file listed; a run made by `--angles 2` without `--no-single` has the same "
-              "all-pairs model):", ""]
+    lines += ["", "Commands that build each run's CalculiX model (with `--out DIR --stem NAME`, the records copied "
+              "to the file listed; a run made by `--angles 2` without `--no-single` has the same all-pairs model):", ""]
     lines += [f"    {command(design_path, r, r['sizes']['h_contact_m'] / b_m)}"
               for r in sorted(runs, key=lambda r: -r["sizes"]["h_contact_m"])]
     lines.append("")
     if len(used) < 2:
         lines.append(f"One size only: no extrapolation. Ours coupled {1e6 * ours:.2f} urad.")
         return lines + [""], summary
+    lines.append(f"- CalculiX's last refinement (h {1e3 * hs[1]:.3f} -> {1e3 * hs[0]:.3f} mm) changed its rotation "
+                 f"by {1e6 * (fs[0] - fs[1]):+.2f} urad ({100 * (fs[0] / fs[1] - 1):+.2f} %); ours coupled "
+                 f"{1e6 * ours:.2f} urad is {(ours - theta0) / fs[0]:.4f} of the finest CalculiX rotation")
+    lines.append(f"- ours coupled {1e6 * ours:.2f} urad, independent teeth {1e6 * indep:.2f} urad"
+                 + (f" (the records' ours agree within {100 * spread:.3f} %)" if len(runs) > 1 else ""))
     if len(used) == 3:
-        res = richardson(hs, fs)
+        res = richardson(hs, fs, min_order=MIN_ORDER)
         how = "observed from the three sizes"
     elif assumed_order is not None:
         res = richardson(hs, fs, order=assumed_order)
         how = f"assumed: the order observed at the other angle ({assumed_order:.3f}); GCI safety factor 3"
     else:
-        lines.append("Two sizes and no observed order elsewhere to assume: no extrapolation.")
-        return lines + [""], summary
+        lines += ["- two sizes, and no order observed at another angle to assume: no extrapolation, no verdict", ""]
+        return lines, summary
     summary.update(res=res)
     if not res.asymptotic:
-        lines += [f"Richardson: {res.note}; no extrapolated rotation, no verdict.", ""]
+        lines += [f"- Richardson: {res.note}; no extrapolated rotation, no verdict", ""]
         return lines, summary
     f0 = res.extrapolated + theta0
     r_c, r_i = (ours - theta0) / res.extrapolated, (indep - theta0) / res.extrapolated
@@ -136,11 +146,7 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None) ->
     lines += [f"- order p = {res.order:.3f} ({how})",
               f"- extrapolated CalculiX rotation {1e6 * f0:.2f} urad; GCI of the finest mesh "
               f"{100 * res.gci_fine:.2f} % (band {1e6 * (res.error_band[0] + theta0):.2f} .. "
-              f"{1e6 * (res.error_band[1] + theta0):.2f} urad)"
-              + (f"; asymptotic-range check GCI32 / (r21^p GCI21) = {res.asymptotic_ratio:.3f} (1 in the "
-                 "asymptotic range)" if len(used) == 3 else ""),
-              f"- ours coupled {1e6 * ours:.2f} urad, independent teeth {1e6 * indep:.2f} urad"
-              + (f" (the records' ours agree within {100 * spread:.3f} %)" if len(runs) > 1 else ""),
+              f"{1e6 * (res.error_band[1] + theta0):.2f} urad)",
               f"- ours coupled / extrapolated CalculiX = {r_c:.4f}, independent / extrapolated = {r_i:.4f}",
               f"- verdict: ours coupled is {'within' if abs(r_c - 1) <= TOLERANCE else 'NOT within'} "
               f"{100 * TOLERANCE:.0f} % of CalculiX's extrapolated rotation ({100 * (r_c - 1):+.2f} %)"
@@ -169,7 +175,8 @@ def report(design_path, paths) -> str:
             "(observed order from three sizes, refinement ratios not constant) with Roache's grid convergence "
             "index (safety factor 1.25; 3 with an assumed order), validation/convergence.py; against our LTCA "
             "at the same angle, coupled (the design as it is) and with independent teeth. "
-            f"Hertz half-width that `--factor` multiplies: {1e3 * b_m:.4f} mm. Wall and CPU times as each run "
+            f"The Hertz half-width b that `--factor` multiplies: {1e3 * b_m:.4f} mm (contact width 2b = "
+            f"{2e3 * b_m:.3f} mm). Wall and CPU times as each run "
             "recorded them, on the machine it ran on (shared; the wall time is what the run waited). Generated "
             f"by `python -m validation.calculix_ltca_convergence {design_path}` from the records listed.", ""]
     sections, order = {}, None

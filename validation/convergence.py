@@ -14,6 +14,12 @@ Computational Science and Engineering (1998), ch. 5; I. B. Celik et al., J. Flui
 bound, so a positive order exists only for a monotone sequence whose differences shrink by more
 than that limit; anything else (a sign change of the differences, equal values, differences
 that do not shrink) is reported as not in the asymptotic range, with no order or extrapolation.
+So is, when asked for (``min_order``), an observed order below the least the discretisation's
+leading error term can have: the differences then shrink too slowly for a power law of the
+method (a contact zone narrower than the elements gives a logarithmic, p -> 0 like, approach),
+and the extrapolation, ``1 / (r21^p - 1)`` times the last change beyond the finest value, is not
+to be trusted. With three sizes the observed order fits them exactly, so Roache's check
+``GCI32 = r21^p GCI21`` holds to ``f1 / f2`` by construction and is not given.
 """
 from __future__ import annotations
 
@@ -46,8 +52,6 @@ class Richardson:
     gci_fine : float
         Roache's GCI of the finest mesh, relative to ``f[0]`` (0.01 = 1 %); NaN when not in the
         asymptotic range.
-    asymptotic_ratio : float
-        ``GCI32 / (r21^p GCI21)`` (three sizes): near 1 in the asymptotic range; NaN otherwise.
     asymptotic : bool
         Whether the sequence is in the asymptotic range (an order and extrapolation exist).
     note : str
@@ -60,7 +64,6 @@ class Richardson:
     order_assumed: bool
     extrapolated: float
     gci_fine: float
-    asymptotic_ratio: float
     asymptotic: bool
     note: str = ""
 
@@ -70,14 +73,9 @@ class Richardson:
         return self.f[0] * (1.0 - self.gci_fine), self.f[0] * (1.0 + self.gci_fine)
 
 
-def _gci(f_fine: float, f_coarse: float, r: float, p: float, safety: float) -> float:
-    return safety * abs((f_fine - f_coarse) / f_fine) / (r ** p - 1.0)
-
-
 def _not_asymptotic(h, f, order_assumed, why) -> Richardson:
     nan = float("nan")
-    return Richardson(tuple(h), tuple(f), nan, order_assumed, nan, nan, nan, False,
-                      f"not in the asymptotic range: {why}")
+    return Richardson(tuple(h), tuple(f), nan, order_assumed, nan, nan, False, f"not in the asymptotic range: {why}")
 
 
 def observed_order(h, f) -> float:
@@ -100,7 +98,7 @@ def observed_order(h, f) -> float:
     return float(brentq(g, lo, hi, xtol=1e-12, rtol=1e-12))
 
 
-def richardson(h, f, order: float | None = None) -> Richardson:
+def richardson(h, f, order: float | None = None, min_order: float | None = None) -> Richardson:
     """Richardson extrapolation of ``f`` on mesh sizes ``h`` to ``h -> 0``, with Roache's GCI.
 
     Parameters
@@ -112,6 +110,9 @@ def richardson(h, f, order: float | None = None) -> Richardson:
     order : float, optional
         The order ``p`` to assume. Required for two sizes; with three, the observed order is
         used when ``order`` is None, else ``order`` (GCI safety factor 3 then).
+    min_order : float, optional
+        An observed order below this is reported as not in the asymptotic range (the least
+        order the method's leading error term can have); None: any positive order is taken.
 
     Returns
     -------
@@ -147,6 +148,10 @@ def richardson(h, f, order: float | None = None) -> Richardson:
                    "the differences do not shrink fast enough for a positive order "
                    f"(f3 - f2 = {e32:.6g}, f2 - f1 = {e21:.6g})")
             return _not_asymptotic(hs, fs, False, why)
+        if min_order is not None and p < min_order:
+            return _not_asymptotic(hs, fs, False, f"observed order {p:.3f} below {min_order:g} (the extrapolation "
+                                   f"would lie {1.0 / (r21 ** p - 1.0):.1f} times the last change beyond the finest "
+                                   "value)")
         safety = SAFETY_THREE
     else:
         p = float(order)
@@ -156,9 +161,5 @@ def richardson(h, f, order: float | None = None) -> Richardson:
             return _not_asymptotic(hs, fs, True, "the differences change sign (non-monotone)")
         safety = SAFETY_TWO
     f0 = fs[0] + (fs[0] - fs[1]) / (r21 ** p - 1.0)
-    gci21 = _gci(fs[0], fs[1], r21, p, safety)
-    ratio = float("nan")
-    if len(hs) == 3:
-        r32 = hs[2] / hs[1]
-        ratio = _gci(fs[1], fs[2], r32, p, safety) / (r21 ** p * gci21)
-    return Richardson(hs, fs, p, assumed, f0, gci21, ratio, True)
+    gci = safety * abs((fs[0] - fs[1]) / fs[0]) / (r21 ** p - 1.0)
+    return Richardson(hs, fs, p, assumed, f0, gci, True)
