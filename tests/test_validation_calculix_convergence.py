@@ -2,6 +2,7 @@
 records: the extrapolated rotation of a sequence with a known limit, the verdict against ours,
 an angle out of the asymptotic range said to be so, and runs of different CalculiX models refused."""
 import json
+import math
 import re
 
 import pytest
@@ -14,6 +15,7 @@ B_M = 0.1273528e-3  # spur-iso's smallest Hertz half-width [m] (h = 9 b = 1.146 
 
 def _angle(index, factor, rotation, ours=272.5e-6, band=1e-3):
     return dict(design="spur-iso", index=index, phi_deg=-1.5587504416681697 - index, torque_N_m=200.0, labels=[0],
+                force_ours_N=[3800.0],
                 rotation_ours_rad=ours, rotation_ours_independent_rad=270.7e-6, rotation_ccx_rad=rotation,
                 rotation_unloaded_rad=0.0, gear_teeth_independent=False,
                 ccx=dict(dofs=int(1e5 / factor), ccx_s=100.0, ccx_cpu_s=90.0),
@@ -68,3 +70,17 @@ def test_runs_of_different_calculix_models_are_not_mixed(tmp_path):
     files = [_write(tmp_path, "a", _angle(24, 9.0, 248e-6)), _write(tmp_path, "b", _angle(24, 5.0, 262e-6, band=2e-3))]
     with pytest.raises(ValueError, match="band_m"):
         check_same_model(load_runs(files, "spur-iso")[24])
+
+
+def test_the_unresolved_contact_slope_is_the_half_planes_logarithm():
+    from design.loader import load_design
+    from validation.calculix_ltca_convergence import unresolved_contact_slope
+    design = load_design(DESIGN)  # E 206 GPa, nu 0.3, faces 20 mm
+    one = dict(torque_N_m=200.0, force_ours_N=[3800.0])
+    r = 200.0 / 3800.0
+    # two half-planes, each 2 (1 - nu^2) F / (pi E L) per unit ln(1/w), over the lever arm
+    assert unresolved_contact_slope(design, one) == pytest.approx(
+        2 * 2 * 0.91 * 3800.0 / (math.pi * 206e9 * 0.020) / r, rel=1e-12)
+    # two equal pairs in parallel: each sees half the load, the rotation half the rise
+    two = dict(torque_N_m=200.0, force_ours_N=[1900.0, 1900.0])
+    assert unresolved_contact_slope(design, two) == pytest.approx(0.5 * unresolved_contact_slope(design, one))

@@ -53,6 +53,23 @@ def hertz_half_width(design) -> float:
     return sizes_for(design, pair, ns).h_contact
 
 
+def unresolved_contact_slope(design, rec) -> float:
+    """The rise [rad] of the pinion rotation per unit of ``ln(1/h)`` while the elements on the
+    contact paths are wider than the Hertz contact: a half-plane's approach under a line load
+    ``F/L`` spread over a width ``w`` changes by ``2 (1 - nu^2) F / (pi E L)`` per unit ``ln(1/w)``
+    (Johnson, Contact Mechanics, 1985, sec. 2.2 and 5.6), and a mesh that cannot resolve the contact
+    spreads it over ``w ~ h``; both members, the pairs in parallel (pair compliance ``c_j``, load
+    share ``s_j``: ``d(1 / sum 1/c_j) = sum s_j^2 dc_j``), the lever arm ``r = T / sum F_j``:
+    ``4 (1 - nu^2) T sum s_j^2 / (pi E L r^2)``. ``rec``: an angle record (our coupled shares and
+    forces)."""
+    E, nu = design.material.youngs_modulus_Pa, design.material.poisson_ratio
+    width = min(design.gear.face_width_pinion_m, design.gear.face_width_gear_m)
+    torque, forces = rec["torque_N_m"], rec["force_ours_N"]
+    lever = torque / sum(forces)
+    shares = [f / sum(forces) for f in forces]
+    return 4.0 * (1.0 - nu ** 2) * torque * sum(x * x for x in shares) / (math.pi * E * width * lever ** 2)
+
+
 def load_runs(paths, design_name: str) -> dict:
     """{angle index: [run, ...]} of the records files ``paths`` of design ``design_name``, each run
     its angle record with ``file`` (the records file) added, in the order of ``paths``."""
@@ -85,8 +102,9 @@ def command(design_path, r, factor: float) -> str:
             "--no-single --threads 1")
 
 
-def angle_section(design_path, runs, b_m: float, assumed_order: float | None) -> tuple[list, dict]:
-    """Markdown lines of one angle and its summary (the extrapolation and the ratios)."""
+def angle_section(design_path, runs, b_m: float, assumed_order: float | None, slope: float) -> tuple[list, dict]:
+    """Markdown lines of one angle and its summary (the extrapolation and the ratios); ``slope``:
+    :func:`unresolved_contact_slope` [rad] of the angle."""
     check_same_model(runs)
     theta0 = runs[0]["rotation_unloaded_rad"]
     used, seen = [], set()
@@ -125,6 +143,10 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None) ->
     lines.append(f"- CalculiX's last refinement (h {1e3 * hs[1]:.3f} -> {1e3 * hs[0]:.3f} mm) changed its rotation "
                  f"by {1e6 * (fs[0] - fs[1]):+.2f} urad ({100 * (fs[0] / fs[1] - 1):+.2f} %); ours coupled "
                  f"{1e6 * ours:.2f} urad is {(ours - theta0) / fs[0]:.4f} of the finest CalculiX rotation")
+    seen_slopes = [(fs[k] - fs[k + 1]) / math.log(hs[k + 1] / hs[k]) for k in range(len(hs) - 1)]
+    lines.append(f"- CalculiX's rise per unit ln(1/h), finest first: {_join(seen_slopes)} urad; a contact "
+                 f"narrower than the elements gives {1e6 * slope:.2f} urad "
+                 "(`unresolved_contact_slope`: the Hertz line contact's logarithm, sizes h > 2b)")
     lines.append(f"- ours coupled {1e6 * ours:.2f} urad, independent teeth {1e6 * indep:.2f} urad"
                  + (f" (the records' ours agree within {100 * spread:.3f} %)" if len(runs) > 1 else ""))
     if len(used) == 3:
@@ -160,6 +182,10 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None) ->
     return lines + [""], summary
 
 
+def _join(values_rad) -> str:
+    return " / ".join(f"{1e6 * v:.2f}" for v in values_rad)
+
+
 def report(design_path, paths) -> str:
     """results/validation/calculix_ltca_convergence.md of the design file ``design_path`` from the
     records files ``paths``."""
@@ -182,7 +208,8 @@ def report(design_path, paths) -> str:
     sections, order = {}, None
     three = [i for i in sorted(runs) if len({round(r["sizes"]["h_contact_m"], 12) for r in runs[i]}) >= 3]
     for i in three + [i for i in sorted(runs) if i not in three]:
-        sections[i] = angle_section(design_path, runs[i], b_m, order if i not in three else None)
+        sections[i] = angle_section(design_path, runs[i], b_m, order if i not in three else None,
+                                    unresolved_contact_slope(design, runs[i][-1]))
         res = sections[i][1].get("res")
         if order is None and res is not None and res.asymptotic and not res.order_assumed:
             order = res.order
