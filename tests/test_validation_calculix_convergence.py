@@ -84,3 +84,12 @@ def test_the_unresolved_contact_slope_is_the_half_planes_logarithm():
     # two equal pairs in parallel: each sees half the load, the rotation half the rise
     two = dict(torque_N_m=200.0, force_ours_N=[1900.0, 1900.0])
     assert unresolved_contact_slope(design, two) == pytest.approx(0.5 * unresolved_contact_slope(design, one))
+
+
+def test_four_sizes_extrapolate_from_the_finest_three_and_give_every_triples_order(tmp_path):
+    factors = (9.0, 5.0, 3.5, 2.5)
+    files = [_write(tmp_path, f"run{k}", _angle(24, f, _power_law(f))) for k, f in enumerate(factors)]
+    md = report(DESIGN, files)
+    assert md.count("| no | ") == 1 and re.search(r"^\| 1\.146 \|.*\| no \|", md, re.M)
+    triples = re.search(r"each three consecutive sizes, finest first: (.*) \(nan", md).group(1)
+    assert [float(x) for x in re.findall(r"mm: ([\d.]+)", triples)] == pytest.approx([1.5, 1.5], abs=1e-3)

@@ -28,7 +28,7 @@ from design.loader import load_design
 from geometry import gear_types
 from runner.atomic import write_text
 from validation.calculix_ltca import TOLERANCE, sizes_for
-from validation.convergence import richardson
+from validation.convergence import observed_order, richardson
 
 ROOT = Path(__file__).resolve().parent.parent
 #: CalculiX settings that must agree between the runs of one angle (record keys; sizes apart)
@@ -113,7 +113,8 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None, sl
         if h not in seen:
             seen.add(h)
             used.append(r)
-    used = sorted(used, key=lambda r: r["sizes"]["h_contact_m"])[:3]
+    distinct = sorted(used, key=lambda r: r["sizes"]["h_contact_m"])
+    used = distinct[:3]
     latest = runs[-1]
     ours, indep = latest["rotation_ours_rad"], latest["rotation_ours_independent_rad"]
     spread = max(abs(r["rotation_ours_rad"] / ours - 1.0) for r in runs)
@@ -149,6 +150,12 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None, sl
                  "(`unresolved_contact_slope`: the Hertz line contact's logarithm, sizes h > 2b)")
     lines.append(f"- ours coupled {1e6 * ours:.2f} urad, independent teeth {1e6 * indep:.2f} urad"
                  + (f" (the records' ours agree within {100 * spread:.3f} %)" if len(runs) > 1 else ""))
+    if len(distinct) > 3:
+        triples = [distinct[k:k + 3] for k in range(len(distinct) - 2)]
+        lines.append("- observed order of each three consecutive sizes, finest first: " + ", ".join(
+            f"{1e3 * t[0]['sizes']['h_contact_m']:.3f}-{1e3 * t[2]['sizes']['h_contact_m']:.3f} mm: "
+            f"{observed_order([r['sizes']['h_contact_m'] for r in t], [r['rotation_ccx_rad'] for r in t]):.3f}"
+            for t in triples) + " (nan: none positive)")
     if len(used) == 3:
         res = richardson(hs, fs, min_order=MIN_ORDER)
         how = "observed from the three sizes"
