@@ -10,7 +10,10 @@ results/validation/calculix_ltca_convergence.md: per angle the meshes (size on t
 its multiple of the Hertz half-width, the ``--factor`` of the run, DOFs, CalculiX's rotation, wall
 and CPU time), the observed order and extrapolated rotation from the three finest sizes (two sizes:
 the order observed at another angle of the design, stated, with the extrapolation at p = 1 and 2
-beside it), the GCI, and ours coupled and independent against the extrapolation. Runs of one angle
+beside it), the GCI, and ours coupled and independent against the extrapolation. An observed order
+below :data:`MIN_ORDER` is not in the asymptotic range: no extrapolation and no verdict; beside it
+CalculiX's rise per unit ln(1/h) is set against that of a Hertz line contact narrower than the
+elements (:func:`unresolved_contact_slope`), the likely cause of a slow approach. Runs of one angle
 must share every CalculiX setting but the size on the paths (pairs, torque, band, far field,
 growth, start, gear body); a record of a size already given is listed and left out of the
 extrapolation (the earlier one counts). Ratios are of the elastic rotation, the rotation less the
