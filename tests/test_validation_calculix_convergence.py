@@ -28,12 +28,12 @@ def _write(tmp_path, name, *angles):
     return path
 
 
-def _power_law(factor, f0=275e-6, c=-4.0e-6, p=1.5):
+def _power_law(factor, f0=275e-6, c=-0.5e-6, p=1.5):
     return f0 + c * factor ** p
 
 
 def test_a_known_limit_is_extrapolated_and_scored(tmp_path):
-    files = [_write(tmp_path, f"run{k}", _angle(24, f, _power_law(f)), _angle(8, f, 2 * _power_law(f)))
+    files = [_write(tmp_path, f"run{k}", _angle(24, f, _power_law(f)), _angle(8, f, _power_law(f, f0=550e-6)))
              for k, f in enumerate((9.0, 5.0, 3.5))]
     md = report(DESIGN, files)
     rows = re.findall(r"^\| (\d+) \| [-\d.]+ \| 3 \| ([\d.]+) \| ([\d.]+) \| .*\| ([\d.]+) \| [\d.]+ \| (\w+) \|$", md,
@@ -56,6 +56,15 @@ def test_two_sizes_take_the_order_observed_at_the_other_angle(tmp_path):
     row = re.search(r"^\| 8 \| [-\d.]+ \| 2 \| ([\d.]+) \(assumed\) \| ([\d.]+) \|", md, re.M)
     assert float(row.group(1)) == pytest.approx(1.5, abs=2e-3)
     assert float(row.group(2)) == pytest.approx(275.0, abs=0.02)
+
+
+def test_a_rise_at_the_unresolved_contact_rate_gets_no_verdict(tmp_path):
+    # 4 urad h^1.5 (h in b): the finest step rises at 2.5 times a one-pair contact's 20.3 urad per ln(1/h)
+    files = [_write(tmp_path, f"run{k}", _angle(24, f, _power_law(f, c=-4.0e-6))) for k, f in enumerate((9.0, 5.0, 3.5))]
+    md = report(DESIGN, files)
+    assert re.search(r"^\| 24 \| .*\| no verdict: the finest step rises at 2\.5\d of the unresolved-contact rate \|$",
+                     md, re.M)
+    assert "- no verdict, the contact not resolved (above); as a fit: ours coupled is within 2 %" in md
 
 
 def test_a_non_monotone_sequence_gets_no_verdict(tmp_path):

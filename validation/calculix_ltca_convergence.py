@@ -46,6 +46,11 @@ ORDER_BAND = (1.0, 2.0)
 #: approach of a contact zone narrower than the elements, and the extrapolation would lie more
 #: than 1 / (r - 1) (2.3 at r = 1.43) times the last change beyond the finest value
 MIN_ORDER = 1.0
+#: a finest refinement whose rise per unit ln(1/h) is at least this fraction of
+#: :func:`unresolved_contact_slope` has not resolved the contact: the rotation goes on rising at
+#: that rate until the elements resolve the Hertz width, which no fit of the coarser sizes sees,
+#: so an extrapolation gets no verdict
+UNRESOLVED_FRACTION = 0.5
 
 
 def hertz_half_width(design) -> float:
@@ -153,6 +158,16 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None, sl
                  "(`unresolved_contact_slope`: the Hertz line contact's logarithm, sizes h > 2b)")
     lines.append(f"- ours coupled {1e6 * ours:.2f} urad, independent teeth {1e6 * indep:.2f} urad"
                  + (f" (the records' ours agree within {100 * spread:.3f} %)" if len(runs) > 1 else ""))
+    unresolved = seen_slopes[0] / slope
+    room = (ours - theta0) / (1.0 - TOLERANCE) - fs[0]
+    h_room = hs[0] * math.exp(-room / slope)
+    lines.append(f"- the finest refinement rises at {unresolved:.2f} of the unresolved-contact rate"
+                 + (f" (>= {UNRESOLVED_FRACTION:g}: the contact is not resolved, the rotation goes on rising)"
+                    if unresolved >= UNRESOLVED_FRACTION else "")
+                 + f"; ours coupled stays within {100 * TOLERANCE:.0f} % while CalculiX rises by at most "
+                 f"{1e6 * room:.2f} urad more ({100 * room / fs[0]:+.2f} %), which that rate reaches at "
+                 f"h = {1e3 * h_room:.3f} mm ({h_room / b_m:.2f} b)")
+    summary.update(unresolved=unresolved)
     if len(distinct) > 3:
         triples = [distinct[k:k + 3] for k in range(len(distinct) - 2)]
         lines.append("- observed order of each three consecutive sizes, finest first: " + ", ".join(
@@ -180,7 +195,9 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None, sl
               f"{100 * res.gci_fine:.2f} % (band {1e6 * (res.error_band[0] + theta0):.2f} .. "
               f"{1e6 * (res.error_band[1] + theta0):.2f} urad)",
               f"- ours coupled / extrapolated CalculiX = {r_c:.4f}, independent / extrapolated = {r_i:.4f}",
-              f"- verdict: ours coupled is {'within' if abs(r_c - 1) <= TOLERANCE else 'NOT within'} "
+              ("- no verdict, the contact not resolved (above); as a fit: " if unresolved >= UNRESOLVED_FRACTION
+               else "- verdict: ")
+              + f"ours coupled is {'within' if abs(r_c - 1) <= TOLERANCE else 'NOT within'} "
               f"{100 * TOLERANCE:.0f} % of CalculiX's extrapolated rotation ({100 * (r_c - 1):+.2f} %)"
               + f"; of every rotation in the finest mesh's GCI band: "
               f"{'yes' if all(abs((ours - theta0) / x - 1) <= TOLERANCE for x in res.error_band) else 'no'}"]
@@ -236,11 +253,15 @@ def report(design_path, paths) -> str:
                            f"{res.note if res else 'no extrapolation'} | | | {1e6 * s['ours']:.2f} "
                            f"| {1e6 * s['indep']:.2f} | | | no verdict |")
             continue
+        if s["unresolved"] >= UNRESOLVED_FRACTION:
+            within = f"no verdict: the finest step rises at {s['unresolved']:.2f} of the unresolved-contact rate"
+        else:
+            within = "yes" if abs(s["ratio"] - 1) <= TOLERANCE else "no"
         verdict.append(f"| {s['index']} | {s['phi_deg']:.3f} | {s['n']} | {res.order:.3f}"
                        f"{' (assumed)' if res.order_assumed else ''} | {1e6 * s['f0']:.2f} "
                        f"| {100 * res.gci_fine:.2f} % | {1e6 * s['ours']:.2f} | {1e6 * s['indep']:.2f} "
                        f"| {s['ratio']:.4f} | {s['ratio_indep']:.4f} "
-                       f"| {'yes' if abs(s['ratio'] - 1) <= TOLERANCE else 'no'} |")
+                       f"| {within} |")
     return "\n".join(head + body + verdict) + "\n"
 
 
