@@ -221,7 +221,7 @@ def report(design_path, paths) -> str:
     runs = load_runs(paths, design.name)
     if not runs:
         raise ValueError(f"no records of {design.name} in {', '.join(map(str, paths))}")
-    head = [f"# CalculiX on the whole mesh, converged: {design.name} (issue 19, item 6)", "",
+    head = [f"# CalculiX on the whole mesh, mesh convergence: {design.name} (issue 19, item 6)", "",
             "CalculiX's pinion rotation under the design torque (validation.calculix_ltca: every pair at the "
             "angle in contact in one CalculiX 2.20 model of the multi-tooth bodies) on a sequence of element "
             "sizes h on the contact paths (everything else the same), extrapolated to h -> 0 by Richardson "
