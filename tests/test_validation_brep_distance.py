@@ -28,3 +28,11 @@ def test_default_pair_tip_chamfer_clearance_agrees_with_the_brep():
 def test_unknown_region_names_the_valid_ones():
     with pytest.raises(ValueError, match="drive flank, coast flank"):
         brep_distance.region_faces({"segments": {}}, {"drive_side": "hi"}, "flank")
+
+
+def test_bad_input_exits_2_with_the_file_and_field(capsys):
+    assert brep_distance.main([str(ROOT / "designs/spur-iso.toml")]) == 2
+    err = capsys.readouterr().err
+    assert "spur-iso.toml" in err and "[gear] type" in err and "allowed: 'circular-arc'" in err
+    assert brep_distance.main([str(ROOT / "designs/paper.toml"), "--summary", str(ROOT / "nope.json")]) == 2
+    assert "--summary" in capsys.readouterr().err

@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from design.errors import DesignError
 from design.loader import load_design
 from geometry.circular_arc import feasibility, interference, placement, solids
 from geometry.circular_arc import occ as gocc
@@ -97,6 +98,9 @@ def check(design_path, summary_path=None) -> dict:
     computed) against the exact B-rep distance there; the dict printed as the JSON line."""
     t0 = time.perf_counter()
     design = load_design(design_path)
+    if design.gear.type != "circular-arc":
+        raise DesignError(design.path, [f"[gear] type = {design.gear.type!r}: this check is of the circular-arc "
+                                        "pair's solids; allowed: 'circular-arc'"])
     gp = pair_geometry(design)
     if summary_path:
         s = json.loads(Path(summary_path).read_text())
@@ -124,7 +128,16 @@ def main(argv=None) -> int:
     p.add_argument("design", help="design file (TOML) of a circular-arc pair")
     p.add_argument("--summary", help="the tca stage's summary.json (its min_clearance_where); default: run the check")
     args = p.parse_args(argv)
-    print(json.dumps(check(args.design, args.summary)))
+    try:
+        out = check(args.design, args.summary)
+    except DesignError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except (OSError, ValueError, KeyError) as exc:
+        print(f"error: --summary {args.summary}: {exc!r}; allowed: the summary.json a tca stage of this design wrote",
+              file=sys.stderr)
+        return 2
+    print(json.dumps(out))
     return 0
 
 
