@@ -1,0 +1,33 @@
+"""The B-rep arbiter (validation.cad_interference) against the full-pair sampling check on a
+coarse case: the default pair at 2 of the 40 angles the check takes over a mesh period."""
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("gmsh")
+
+from validation import cad_interference  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.slow
+def test_default_pair_arbiter_agrees_with_the_sampling_check():
+    """Two independent measures of the smallest clearance between surfaces that should not touch
+    (the check's interpolated sections; OCC's exact face-to-face distance on the lofts) agree
+    within 5 um (measured: 0.29 um at these angles); the drive flanks only touch (turned back by
+    2 um of arc they come apart), so no pair of teeth shares a volume; the lofts follow the exact
+    flanks within 5 um."""
+    out = cad_interference.arbiter(ROOT / "designs/paper.toml", angles=2)
+    assert 0.0 < out["min_distance_mm"] < 0.01
+    assert abs(out["difference_um"]) < 5.0
+    assert out["working_flanks_separated"] and 0.0 < out["working_separation_min_um"] <= 2.0
+    assert out["common_volume_mm3_max"] == 0.0
+    assert out["face_pairs_measured"] > 10 and out["tooth_pairs"] >= 8
+    assert max(v for m in out["loft_deviation_um"].values() for v in m.values()) < 5.0
+
+
+def test_an_involute_design_exits_2_naming_the_field(capsys):
+    assert cad_interference.main([str(ROOT / "designs/spur-iso.toml"), "--angles", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "spur-iso.toml" in err and "[gear] type" in err and "allowed: 'circular-arc'" in err
