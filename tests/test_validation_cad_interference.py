@@ -31,3 +31,17 @@ def test_an_involute_design_exits_2_naming_the_field(capsys):
     assert cad_interference.main([str(ROOT / "designs/spur-iso.toml"), "--angles", "1"]) == 2
     err = capsys.readouterr().err
     assert "spur-iso.toml" in err and "[gear] type" in err and "allowed: 'circular-arc'" in err
+
+
+def test_table_shows_each_run_in_micrometres(tmp_path, capsys):
+    run = dict(design="designs/paper.toml", angles=40, min_distance_mm=0.000115, angle_deg=-14.84,
+               where=dict(pinion_region="drive flank", gear_region="tip chamfer", pinion_tooth=2, gear_tooth=-2),
+               sampling_check_min_clearance_mm=0.00148, difference_um=1.365, common_volume_mm3_max=0.0,
+               working_separation_min_um=1.027, loft_deviation_um=dict(gear=dict(drive_flank=0.73, coast_flank=2.88)),
+               face_pairs_measured=560, seconds=905.0)
+    f = tmp_path / "paper.json"
+    f.write_text(__import__("json").dumps(run))
+    assert cad_interference.main(["--table", str(f)]) == 0
+    row = capsys.readouterr().out.splitlines()[-1]
+    assert row.startswith("| paper | 40 | 0.115 | drive flank / tip chamfer, 2 / -2, -14.84 deg | +1.480 | +1.365 |")
+    assert cad_interference.main(["--table", str(tmp_path / "missing.json")]) == 2

@@ -41,6 +41,7 @@ import math
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -313,12 +314,42 @@ def arbiter(design_path, angles: int = 40, jobs: int = 1, log=None) -> dict:
                 seconds=time.perf_counter() - t0)
 
 
+def table(results: list) -> str:
+    """Markdown table of arbiter results (the dicts of :func:`arbiter`, e.g. the JSON lines)."""
+    rows = ["| design | angles | smallest distance, surfaces that should not touch [um] | where (pinion / gear, teeth, "
+            "angle) | sampling check [um] | difference [um] | common volume max [mm^3] | drive flanks turned back "
+            "2 um of arc: smallest opening [um] | loft deviation, gear drive / coast [um] | face pairs measured | "
+            "wall [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in results:
+        w, dev = r["where"], r["loft_deviation_um"]["gear"]
+        rows.append(f"| {Path(r['design']).stem} | {r['angles']} | {r['min_distance_mm'] * 1e3:.3f} | "
+                    f"{w['pinion_region']} / {w['gear_region']}, {w['pinion_tooth']} / {w['gear_tooth']}, "
+                    f"{r['angle_deg']:.2f} deg | {r['sampling_check_min_clearance_mm'] * 1e3:+.3f} | "
+                    f"{r['difference_um']:+.3f} | {r['common_volume_mm3_max']:.3g} | "
+                    f"{r['working_separation_min_um']:.3f} | {dev['drive_flank']:.2f} / {dev['coast_flank']:.2f} | "
+                    f"{r['face_pairs_measured']} | {r['seconds']:.0f} |")
+    return "\n".join(rows) + "\n"
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m validation.cad_interference", description=__doc__.split("\n\n")[0])
-    p.add_argument("design", help="design file (TOML) of a circular-arc pair")
+    p.add_argument("design", nargs="?", help="design file (TOML) of a circular-arc pair")
     p.add_argument("--angles", type=int, default=40, help="pinion angles over one mesh period (default 40)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--table", nargs="+", metavar="JSON", help="print the markdown table of earlier runs' JSON lines "
+                   "(files) instead of running")
     args = p.parse_args(argv)
+    if args.table:
+        try:
+            print(table([json.loads(Path(f).read_text()) for f in args.table]), end="")
+        except (OSError, ValueError, KeyError) as exc:
+            print(f"error: --table: {exc!r}; allowed: files holding the JSON line of a run of this command",
+                  file=sys.stderr)
+            return 2
+        return 0
+    if not args.design:
+        print("error: a design file, or --table FILES", file=sys.stderr)
+        return 2
     try:
         if args.angles < 1 or args.jobs < 1:
             raise DesignError(args.design, [f"--angles = {args.angles}, --jobs = {args.jobs}; allowed: >= 1"])
