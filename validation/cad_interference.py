@@ -18,8 +18,10 @@ OpenCASCADE lofts of the tca's sections (:func:`geometry.circular_arc.occ.tooth_
 4. the drive flanks on each other touch by construction (distance 0); whether they also cross is
    asked by turning the gear back by ``SEPARATION_M`` of arc at its pitch radius: touching flanks
    come apart (a positive distance), flanks that cross deeper than about that stay at 0;
-5. a common volume (``occ.intersect`` and ``getMass``) for every pair of teeth where a pair of
-   surfaces that should not touch reads 0 or flanks do not come apart; 0 where none does;
+5. a pair of surfaces that should not touch but reads 0 is turned back the same way: where they
+   come apart, the working contact has reached an edge the two faces share (a tip edge: edge
+   contact, counted in ``edge_touches``); a common volume (``occ.intersect`` and ``getMass``) is
+   computed for every pair of teeth whose surfaces do not come apart; 0 where none does;
 6. the lofts' own deviation from the exact flanks midway between their stations
    (:func:`geometry.circular_arc.occ.flank_deviation`): the resolution of all the above as a
    statement about the analytic teeth; and the sampling check on the same pair, with the
@@ -208,6 +210,20 @@ def _tooth_pairs(phi):
     return pairs
 
 
+def _opening(pinion_face, j, gear_face, phi, delta):
+    """Distance [m] between a placed pinion face and gear tooth j's face ``gear_face`` with the gear
+    turned by +-delta from its place at pinion angle phi: the larger of the two (one sense opens a
+    contact, the other closes it)."""
+    occ = _STATE["gmsh"].model.occ
+    out = []
+    for sign in (1.0, -1.0):
+        back = _placed_faces("gear", j, [gear_face], phi, sign * delta)
+        occ.synchronize()
+        out.append(_distance(pinion_face, back[0])[0])
+        occ.remove([(2, t) for t in back])
+    return max(out)
+
+
 def angle_item(phi: float) -> dict:
     """The exact distances of every near pair of surfaces at pinion angle ``phi``, the working
     flanks' separation test and the common volumes where teeth touch off the working flanks."""
@@ -216,7 +232,7 @@ def angle_item(phi: float) -> dict:
     p, g = _STATE["teeth"]["pinion"], _STATE["teeth"]["gear"]
     r2 = gp.tip_radius2 - (gp.tip_radius2 - gp.root_radius2) / 2
     delta = SEPARATION_M / r2
-    best, sep_min, n_faces, touching = None, math.inf, 0, set()
+    best, sep_min, n_faces, touching, edge_touch = None, math.inf, 0, set(), 0
     pairs = _tooth_pairs(phi)
     for i, j in pairs:
         near = _near_face_pairs(i, j, phi)
@@ -234,7 +250,12 @@ def angle_item(phi: float) -> dict:
             d, xp, xg = _distance(cp[fp], cg[fg])
             n_faces += 1
             if d < TOUCH_M:
-                touching.add((i, j))
+                # touching: the working contact on an edge the two faces share (a tip edge), or a
+                # crossing? turned back, touching faces come apart
+                if _opening(cp[fp], j, fg, phi, delta) < TOUCH_M:
+                    touching.add((i, j))
+                else:
+                    edge_touch += 1
             if best is None or d < best["d"]:
                 Rp, tp = p.placement(i, phi)
                 Rg, tg = g.placement(j, phi)
@@ -248,13 +269,7 @@ def angle_item(phi: float) -> dict:
             fgw = [f for f in fg_all if g.region[f] == "drive flank"]
             d_now = min(_distance(cp[a], cg[b])[0] for a in set(wp) for b in fgw)
             if d_now < TOUCH_M:                          # in contact at this angle: do they come apart?
-                seps = []
-                for sign in (1.0, -1.0):
-                    back = _placed_faces("gear", j, fgw, phi, sign * delta)
-                    occ.synchronize()
-                    seps.append(min(_distance(cp[a], b)[0] for a in set(wp) for b in back))
-                    occ.remove([(2, t) for t in back])
-                sep = max(seps)                          # one sense opens the contact, the other closes it
+                sep = min(_opening(cp[a], j, b, phi, delta) for a in set(wp) for b in fgw)
                 sep_min = min(sep_min, sep)
                 if sep < TOUCH_M:
                     touching.add((i, j))
@@ -262,7 +277,7 @@ def angle_item(phi: float) -> dict:
         occ.synchronize()
     volumes = {f"{i}/{j}": _common_volume(i, j, phi) for i, j in sorted(touching)}
     return dict(phi_rad=phi, best=best, working_separation_min_m=sep_min, tooth_pairs=len(pairs),
-                face_pairs_measured=n_faces, common_volume_m3=volumes)
+                face_pairs_measured=n_faces, common_volume_m3=volumes, edge_touches=edge_touch)
 
 
 def arbiter(design_path, angles: int = 40, jobs: int = 1, log=None) -> dict:
@@ -311,6 +326,7 @@ def arbiter(design_path, angles: int = 40, jobs: int = 1, log=None) -> dict:
                 difference_um=(c.min_clearance_m - top["best"]["d"]) * 1e6,
                 tooth_pairs=int(sum(it["tooth_pairs"] for it in items)),
                 face_pairs_measured=int(sum(it["face_pairs_measured"] for it in items)),
+                edge_touches=int(sum(it["edge_touches"] for it in items)),
                 seconds=time.perf_counter() - t0)
 
 
