@@ -33,6 +33,7 @@ from design.loader import load_design
 from geometry.circular_arc import feasibility, interference, placement, solids
 from geometry.circular_arc import occ as gocc
 from geometry.circular_arc.from_design import pair_geometry
+from geometry.circular_arc.surfaces import rot_z
 
 #: OCC model units per metre (the solids in millimetres, as the tca stage exports them)
 SCALE = 1e3
@@ -50,6 +51,46 @@ def region_faces(built: dict, sections: dict, region: str) -> list:
     if region not in names:
         raise ValueError(f"region {region!r}: one of {', '.join(names)}")
     return [int(t) for nm in names[region] for t in built["segments"].get(nm, [])]
+
+
+def circular_arc_design(design_path):
+    """The design of a circular-arc pair; DesignError naming ``[gear] type`` otherwise."""
+    design = load_design(design_path)
+    if design.gear.type != "circular-arc":
+        raise DesignError(design.path, [f"[gear] type = {design.gear.type!r}: this check is of the circular-arc "
+                                        "pair's solids; allowed: 'circular-arc'"])
+    return design
+
+
+def checked_pair(gp):
+    """The tca stage's full-pair sampling check of ``gp`` (its coast cut-back included where it
+    applies): (clearance, the pair it leaves, the FE's sections of that pair)."""
+    a, b = feasibility.check_feasible(gp)["engagement_rad"]
+    fine = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE) for w in ("pinion", "gear")}
+    c, gp, _ = interference.clearance_after_coast_cut_back(gp, 0.5 * (a + b), fine)
+    return c, gp, {w: solids.tooth_sections(gp, w) for w in ("pinion", "gear")}
+
+
+def tooth_placement(gp, which, tooth, phi1, delta2=0.0):
+    """(R, t) placing tooth ``tooth`` of ``which`` at pinion angle ``phi1`` [rad] (gear offset
+    ``delta2``): fixed X = R x + t [m]."""
+    R, t = placement.body_transform(gp, which, phi1, delta2)
+    pitch = 2 * math.pi / (gp.z1 if which == "pinion" else gp.z2)
+    return np.asarray(R) @ rot_z(tooth * pitch), np.asarray(t, float)
+
+
+def place(occ, dim_tags, R, t):
+    """Move OCC entities (mm) by the rigid motion x -> R x + t (t in m): a rotation about an axis
+    through the origin and a translation (``occ.affineTransform`` would do it too, but converts
+    the faces to NURBS on the way: 0.3 s a call against milliseconds)."""
+    angle = math.acos(max(-1.0, min(1.0, 0.5 * (np.trace(R) - 1.0))))
+    if angle > 1e-12:
+        axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+        if np.linalg.norm(axis) < 1e-9:                 # a half turn: the axis from R + I
+            w, v = np.linalg.eigh(0.5 * (R + R.T))
+            axis = v[:, int(np.argmax(w))]
+        occ.rotate(dim_tags, 0.0, 0.0, 0.0, *(axis / np.linalg.norm(axis)), angle)
+    occ.translate(dim_tags, *(np.asarray(t, float) * SCALE))
 
 
 def surface_distance(gp, phi1: float, teeth: dict, regions: dict, sections: dict) -> dict:
@@ -71,12 +112,8 @@ def surface_distance(gp, phi1: float, teeth: dict, regions: dict, sections: dict
         for which in ("pinion", "gear"):
             built = gocc.tooth_occ(gp, which, sections=sections[which], scale=SCALE)
             faces = region_faces(built, sections[which], regions[which])
-            R, t = placement.body_transform(gp, which, phi1)
-            pitch = 2 * math.pi / (gp.z1 if which == "pinion" else gp.z2)
-            c, s = math.cos(teeth[which] * pitch), math.sin(teeth[which] * pitch)
-            M = np.asarray(R) @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
             copies = occ.copy([(2, f) for f in faces])
-            occ.affineTransform(copies, np.hstack([M, (np.asarray(t, float) * SCALE)[:, None]]).ravel().tolist())
+            place(occ, copies, *tooth_placement(gp, which, teeth[which], phi1))
             placed[which] = [tag for _, tag in copies]
         occ.synchronize()
         best = None
@@ -97,22 +134,14 @@ def check(design_path, summary_path=None) -> dict:
     """The sampling check's closest place (from ``summary_path``, the tca stage's summary.json, or
     computed) against the exact B-rep distance there; the dict printed as the JSON line."""
     t0 = time.perf_counter()
-    design = load_design(design_path)
-    if design.gear.type != "circular-arc":
-        raise DesignError(design.path, [f"[gear] type = {design.gear.type!r}: this check is of the circular-arc "
-                                        "pair's solids; allowed: 'circular-arc'"])
-    gp = pair_geometry(design)
+    gp = pair_geometry(circular_arc_design(design_path))
     if summary_path:
         s = json.loads(Path(summary_path).read_text())
         clearance, where = s["min_clearance_mm"] * 1e-3, s["min_clearance_where"]
         sections = {w: solids.tooth_sections(gp, w) for w in ("pinion", "gear")}
     else:
-        a, b = feasibility.check_feasible(gp)["engagement_rad"]
-        fine = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE)
-                for w in ("pinion", "gear")}
-        c, gp, _ = interference.clearance_after_coast_cut_back(gp, 0.5 * (a + b), fine)
+        c, gp, sections = checked_pair(gp)
         clearance, where = c.min_clearance_m, c.where
-        sections = {w: solids.tooth_sections(gp, w) for w in ("pinion", "gear")}   # the FE's solids
     teeth = {"pinion": int(where["pinion_tooth"]), "gear": int(where["gear_tooth"])}
     regions = {"pinion": where["pinion_region"], "gear": where["gear_region"]}
     d = surface_distance(gp, float(where["phi1_rad"]), teeth, regions, sections)

@@ -49,11 +49,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from design.errors import DesignError
-from design.loader import load_design
-from geometry.circular_arc import feasibility, interference, placement, solids
+from geometry.circular_arc import feasibility
 from geometry.circular_arc import occ as gocc
 from geometry.circular_arc.from_design import pair_geometry
-from validation.brep_distance import SCALE, region_faces
+from validation.brep_distance import SCALE, checked_pair, circular_arc_design, place, region_faces, tooth_placement
 
 #: spacing of the face samples of the screen [m]
 SPACING_M = 0.1e-3
@@ -73,11 +72,6 @@ TOUCH_M = 1e-9
 #: the regions of a tooth's surface (the sector sides, the inner arc and the face ends are left out:
 #: cuts, or planes the other member's teeth never reach past the faces)
 REGIONS = ("drive flank", "coast flank", "tip", "tip chamfer", "root fillet", "root")
-
-
-def _rot_z(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def _grid_points(gmsh, tag, spacing_mm):
@@ -100,7 +94,6 @@ class Tooth:
     def __init__(self, gmsh, gp, which, sections):
         self.which, self.gp = which, gp
         self.built = gocc.tooth_occ(gp, which, sections=sections, scale=SCALE)
-        self.pitch = 2 * math.pi / (gp.z1 if which == "pinion" else gp.z2)
         self.region = {f: r for r in REGIONS for f in region_faces(self.built, sections, r)}
         self.points = {f: _grid_points(gmsh, f, SPACING_M * SCALE) / SCALE for f in self.region}
         self.trees = {f: cKDTree(P) for f, P in self.points.items()}
@@ -109,8 +102,7 @@ class Tooth:
 
     def placement(self, tooth, phi, delta2=0.0):
         """(R, t) of this member's tooth ``tooth`` at pinion angle ``phi`` (gear offset ``delta2``)."""
-        R, t = placement.body_transform(self.gp, self.which, phi, delta2)
-        return np.asarray(R) @ _rot_z(tooth * self.pitch), np.asarray(t, float)
+        return tooth_placement(self.gp, self.which, tooth, phi, delta2)
 
 
 _STATE = {}
@@ -125,27 +117,12 @@ def _init(gp, sections):
     _STATE.update(gmsh=gmsh, gp=gp, teeth={w: Tooth(gmsh, gp, w, sections[w]) for w in ("pinion", "gear")})
 
 
-def _place(dim_tags, R, t):
-    """Move OCC entities by the rigid motion x -> R x + t (t in m): a rotation about an axis
-    through the origin and a translation (``occ.affineTransform`` would do it too, but converts
-    the faces to NURBS on the way: 0.3 s a call against milliseconds)."""
-    occ = _STATE["gmsh"].model.occ
-    angle = math.acos(max(-1.0, min(1.0, 0.5 * (np.trace(R) - 1.0))))
-    if angle > 1e-12:
-        axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-        if np.linalg.norm(axis) < 1e-9:                 # a half turn: the axis from R + I
-            w, v = np.linalg.eigh(0.5 * (R + R.T))
-            axis = v[:, int(np.argmax(w))]
-        occ.rotate(dim_tags, 0.0, 0.0, 0.0, *(axis / np.linalg.norm(axis)), angle)
-    occ.translate(dim_tags, *(np.asarray(t, float) * SCALE))
-
-
 def _placed_faces(which, tooth, faces, phi, delta2=0.0):
     """Copies of ``faces`` of a member's tooth placed at pinion angle phi (fixed frame, mm)."""
     occ = _STATE["gmsh"].model.occ
     R, t = _STATE["teeth"][which].placement(tooth, phi, delta2)
     c = occ.copy([(2, int(f)) for f in faces])
-    _place(c, R, t)
+    place(occ, c, R, t)
     return [tag for _, tag in c]
 
 
@@ -163,7 +140,7 @@ def _common_volume(i, j, phi):
         tooth = _STATE["teeth"][which]
         R, t = tooth.placement(k, phi)
         c = occ.copy([(3, tooth.built["volume"])])
-        _place(c, R, t)
+        place(occ, c, R, t)
         vols.append(c)
     out, _ = occ.intersect(vols[0], vols[1], removeObject=True, removeTool=True)
     occ.synchronize()
@@ -284,17 +261,11 @@ def arbiter(design_path, angles: int = 40, jobs: int = 1, log=None) -> dict:
     """Run the arbiter on a circular-arc design; the dict printed as the JSON line."""
     t0 = time.perf_counter()
     log = log or (lambda m: None)
-    design = load_design(design_path)
-    if design.gear.type != "circular-arc":
-        raise DesignError(design.path, [f"[gear] type = {design.gear.type!r}: the arbiter is of the circular-arc "
-                                        "pair's solids; allowed: 'circular-arc'"])
-    gp = pair_geometry(design)
+    gp = pair_geometry(circular_arc_design(design_path))
+    log("sampling check (geometry.interference, with the tca stage's coast cut-back where it applies)")
+    c, gp, sections = checked_pair(gp)
     a, b = feasibility.check_feasible(gp)["engagement_rad"]
     phi_mid = 0.5 * (a + b)
-    fine = {w: solids.tooth_sections(gp, w, interference.N_SECTIONS, interference.N_PROFILE) for w in ("pinion", "gear")}
-    log("sampling check (geometry.interference, with the tca stage's coast cut-back where it applies)")
-    c, gp, _ = interference.clearance_after_coast_cut_back(gp, phi_mid, fine)
-    sections = {w: solids.tooth_sections(gp, w) for w in ("pinion", "gear")}     # the FE's solids
     phis = [float(phi_mid + k * gp.angular_pitch1 / angles) for k in range(angles)]
     log(f"B-rep check at {angles} pinion angles over one mesh period, {jobs} process(es)")
     items = []
