@@ -105,6 +105,9 @@ def print_summary(reports, results_root, design, dry=False, workers=None):
     print(f"computed: {', '.join(computed) or 'nothing (all from cache)'}")
     if workers:
         print(f"workers: {workers}")
+    beside = [f"{r.name} beside {', '.join(r.beside)}" for r in reports if r.beside]
+    if beside:
+        print(f"side by side: {'; '.join(beside)}")
     print(f"from cache: {', '.join(cached) or 'nothing'}")
     print(f"results: {Path(results_root) / design.name}")
 

@@ -5,7 +5,7 @@ import importlib
 import json
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,7 +26,12 @@ class StageReport:
     items_computed: int = 0
     items_cached: int = 0
     results_dir: str = ""
+    beside: list = field(default_factory=list)   # the stages computing in the other lanes at its start
 
+
+#: stages computing side by side at most (with more than one job): two lanes fill a 2-core machine
+#: while one stage waits on a single worker process (the loaded contact analysis's coupling body)
+STAGE_LANES = 2
 
 #: the source index (runner/sources.py) in the cache folder: file hashes and imports by (mtime, size)
 SOURCE_INDEX = "sources-index.json"
@@ -128,14 +133,22 @@ def _compute_once(st, module, design, inputs, key, man, cache, rep, ctx):
     return result
 
 
+def _ready(st, design, finished, planned) -> bool:
+    """Every planned upstream stage of ``st`` has finished (loaded or computed)."""
+    return all(u in finished for u in st.upstream(design) if u in planned)
+
+
 def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=None, quiet=False,
         dask_wait_s=60.0, keys=None):
-    """Run ``stages`` in order for ``design``; returns one :class:`StageReport` per stage.
+    """Run ``stages`` for ``design``; returns one :class:`StageReport` per stage, in their order.
 
     A cached stage is loaded (and its module imported) only when a stage after it computes, or
     its results folder was written from another key: a run with nothing to do reads no result.
-    With more than one job the folders are written in a thread while the next stages compute
-    (:class:`_Writer`); a stage's time in its report is then its compute (and load) alone.
+    With more than one job, up to :data:`STAGE_LANES` stages compute side by side, each as soon as
+    the stages it reads have finished (on the default design the loaded contact analysis beside
+    the excitation, dynamics and sweep, which read only the FE stiffness), and the folders are
+    written in a thread while the next stages compute (:class:`_Writer`); a stage's time in its
+    report is then its compute (and load) alone, with the stage beside it sharing the cores.
     ``keys``: :func:`plan_keys`, if done already. ``results_root`` None: every stage is loaded or
     computed into the cache as usual, but no results folder is written (no figures drawn); the
     tests' in-process chains compare stage summaries this way (tests/chains.py).
@@ -143,7 +156,7 @@ def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=
     keys, mans = keys or plan_keys(design, stages, cache)
     by_name = {st.name: st for st in stages}
     computing = {st.name for st in to_compute(stages, keys, cache, force)}
-    results, summaries, reports = {}, {}, []
+    results, summaries, reports = {}, {}, {}
 
     def result_of(name):
         if name not in results:
@@ -163,34 +176,76 @@ def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=
     # the results folders written while the next stages compute (not with --jobs 1); the run ends
     # when the last one is written
     writer = _Writer(background=jobs > 1 and bool(computing))
+    lanes = ThreadPoolExecutor(max_workers=STAGE_LANES, thread_name_prefix="gearpair-stage") \
+        if jobs > 1 and len(computing) > 1 else None
+    running = {}                             # future -> (stage, its view of the design, report, start time)
+    failure = None
+
+    def start(st):
+        """Compute ``st`` (in a lane, or here), or take it from the cache."""
+        rep, seen, t0 = StageReport(st.name, keys[st.name], "cached"), view(design, st), time.perf_counter()
+        if st.name not in computing:         # the stage sees only the sections it declares
+            finish(st, seen, rep, t0)
+            return
+        forced = force in ("all", st.name)
+        module = importlib.import_module(st.module)
+        rep.status = "computed"
+        rep.reasons = ["forced"] if forced else cache_mod.changes(cache.latest(st.name, design.name), mans[st.name])
+        ctx = StageContext(st.name, keys[st.name], cache, executor, jobs, force=forced, quiet=quiet,
+                           summaries={u: summary_of(u) for u in st.upstream(design)})
+        inputs = {u: result_of(u) for u in st.upstream(design)}
+
+        def compute():
+            warmup.wait(st.warm)
+            return _compute_once(st, module, seen, inputs, keys[st.name], mans[st.name], cache, rep, ctx)
+        if lanes is None:
+            results[st.name] = compute()
+            finish(st, seen, rep, t0)
+        else:
+            rep.beside = [s.name for s, *_ in running.values()]
+            running[lanes.submit(compute)] = (st, seen, rep, t0)
+
+    def finish(st, seen, rep, t0):
+        cache.remember(st.name, mans[st.name], design.name)
+        if results_root is not None:
+            final = Path(results_root) / design.name / st.name
+            if force in ("all", st.name) or not _results_current(st, design, keys[st.name], Path(results_root)):
+                writer.submit(_write_results, st, importlib.import_module(st.module), result_of(st.name), seen,
+                              keys[st.name], Path(results_root))
+            rep.results_dir = str(final)
+        rep.seconds = time.perf_counter() - t0
+        reports[st.name] = rep
+
     try:
-        for st in stages:
-            t0 = time.perf_counter()
-            key, forced = keys[st.name], force in ("all", st.name)
-            seen = view(design, st)          # the stage sees only the sections it declares
-            rep = StageReport(st.name, key, "cached")
-            if st.name in computing:
-                module = importlib.import_module(st.module)
-                rep.status = "computed"
-                rep.reasons = ["forced"] if forced else cache_mod.changes(cache.latest(st.name, design.name), mans[st.name])
-                ctx = StageContext(st.name, key, cache, executor, jobs, force=forced, quiet=quiet,
-                                   summaries={u: summary_of(u) for u in st.upstream(design)})
-                inputs = {u: result_of(u) for u in st.upstream(design)}
-                warmup.wait(st.warm)
-                results[st.name] = _compute_once(st, module, seen, inputs, key, mans[st.name], cache, rep, ctx)
-            cache.remember(st.name, mans[st.name], design.name)
-            if results_root is not None:
-                final = Path(results_root) / design.name / st.name
-                if forced or not _results_current(st, design, key, Path(results_root)):
-                    writer.submit(_write_results, st, importlib.import_module(st.module), result_of(st.name), seen,
-                                  key, Path(results_root))
-                rep.results_dir = str(final)
-            rep.seconds = time.perf_counter() - t0
-            reports.append(rep)
+        waiting = list(stages)                # in the registry's order, which is an order of the DAG
+        while waiting or running:
+            while failure is None and waiting:
+                st = next((s for s in waiting if _ready(s, design, reports, by_name)), None)
+                if st is None or (st.name in computing and len(running) >= STAGE_LANES):
+                    break
+                waiting.remove(st)
+                start(st)
+            if not running:
+                if failure is not None:
+                    raise failure
+                if waiting:                   # cannot happen with the registry's order
+                    raise RuntimeError(f"stages {[s.name for s in waiting]} wait for stages that never run")
+                continue
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            for fut in done:
+                st, seen, rep, t0 = running.pop(fut)
+                try:
+                    results[st.name] = fut.result()
+                except BaseException as exc:     # the stages running beside it finish first
+                    failure = failure or exc
+                    continue
+                finish(st, seen, rep, t0)
     finally:
         try:
+            if lanes is not None:             # an error or Ctrl-C: the stages running finish first
+                lanes.shutdown(wait=True)
             writer.close()
         finally:
             warmup.close()
             close_executor(executor)
-    return reports
+    return [reports[st.name] for st in stages]

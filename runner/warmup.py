@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import multiprocessing
 import os
+import threading
 
 from .context import SINGLE_THREAD_ENV
 
@@ -27,6 +28,7 @@ class Warmup:
     def __init__(self, modules):
         self.modules = sorted(set(modules))
         self._proc = None
+        self._lock = threading.Lock()         # stages computing side by side may wait at once
         if self.modules:
             self._proc = multiprocessing.get_context("spawn").Process(
                 target=_run, args=(self.modules, SINGLE_THREAD_ENV), daemon=True, name="gearpair-warmup")
@@ -34,14 +36,16 @@ class Warmup:
 
     def wait(self, module: str) -> None:
         """Before a stage with warm-up ``module`` computes: let the warm-up finish."""
-        if self._proc is not None and module in self.modules:
-            self._proc.join()
-            self._proc = None
+        with self._lock:
+            if self._proc is not None and module in self.modules:
+                self._proc.join()
+                self._proc = None
 
     def close(self) -> None:
         """End the warm-up (a run that stopped early does not wait for it; what it wrote is whole:
         numba writes its cache files under temporary names)."""
-        if self._proc is not None:
-            self._proc.terminate()
-            self._proc.join()
-            self._proc = None
+        with self._lock:
+            if self._proc is not None:
+                self._proc.terminate()
+                self._proc.join()
+                self._proc = None

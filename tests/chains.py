@@ -59,18 +59,22 @@ def run_cli(folder, *args) -> str:
     return out.getvalue()
 
 
-def chain_summaries(design_path, cache_dir, target=None) -> tuple[dict, dict]:
+def chain_summaries(design_path, cache_dir, target=None, jobs=1, reports=None) -> tuple[dict, dict]:
     """``({stage: summary}, {stage: "computed" or "cached"})`` of the stages a run of
     ``design_path`` (up to ``target``) plans, each loaded from ``cache_dir`` or computed into it by
-    the runner; no results folder is written. The summaries go through JSON as ``summary.json``
-    does (tuples become lists)."""
+    the runner (``jobs`` as ``--jobs``); no results folder is written. The summaries go through JSON
+    as ``summary.json`` does (tuples become lists). ``reports``: a list that receives the runner's
+    stage reports."""
     design = load_design(design_path)
     stages = registry.plan(design, target)
     cache = Cache(cache_dir)
     summaries, statuses = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         scratch = Path(tmp) / "summary.json"
-        for st, rep in zip(stages, run(design, stages, cache, None, quiet=True)):
+        done = run(design, stages, cache, None, jobs=jobs, quiet=True)
+        if reports is not None:
+            reports.extend(done)
+        for st, rep in zip(stages, done):
             write_json(scratch, importlib.import_module(st.module).summary(cache.load(st.name, rep.key)))
             summaries[st.name], statuses[st.name] = json.loads(scratch.read_text()), rep.status
     return summaries, statuses
