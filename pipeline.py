@@ -19,6 +19,12 @@ import os
 import sys
 from pathlib import Path
 
+#: One OpenBLAS thread in this process (unless set before): the parallelism is the worker processes
+#: and the stages computing side by side. OpenBLAS's threads spin while they wait: beside one other
+#: busy process on 2 cores they took the loaded contact analysis's dense solves from 0.2 to 8.7 s
+#: (and its contact cells, in the workers, from 8.6 to 13.1 s). Set before numpy loads OpenBLAS.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 ROOT = Path(__file__).resolve().parent
 sys.path.insert(0, str(ROOT))
 
