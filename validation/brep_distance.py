@@ -137,15 +137,16 @@ def check(design_path, summary_path=None) -> dict:
     gp = pair_geometry(circular_arc_design(design_path))
     if summary_path:
         s = json.loads(Path(summary_path).read_text())
-        clearance, where = s["min_clearance_mm"] * 1e-3, s["min_clearance_where"]
+        clearance_mm, where = s["min_clearance_mm"], s["min_clearance_where"]
         sections = {w: solids.tooth_sections(gp, w) for w in ("pinion", "gear")}
     else:
         c, gp, sections = checked_pair(gp)
-        clearance, where = c.min_clearance_m, c.where
+        clearance_mm, where = c.min_clearance_m * 1e3, c.where
+    clearance = clearance_mm * 1e-3      # the summary's figure printed as read (no mm -> m -> mm round trip)
     teeth = {"pinion": int(where["pinion_tooth"]), "gear": int(where["gear_tooth"])}
     regions = {"pinion": where["pinion_region"], "gear": where["gear_region"]}
     d = surface_distance(gp, float(where["phi1_rad"]), teeth, regions, sections)
-    return dict(design=str(design_path), sampling_check_min_clearance_mm=clearance * 1e3,
+    return dict(design=str(design_path), sampling_check_min_clearance_mm=clearance_mm,
                 brep_distance_mm=d["distance_m"] * 1e3, difference_um=(clearance - d["distance_m"]) * 1e6,
                 angle_deg=math.degrees(float(where["phi1_rad"])), teeth=teeth, regions=regions,
                 pinion_point_mm=[x * 1e3 for x in d["pinion_point_m"]],
