@@ -26,11 +26,9 @@ sys.path.insert(0, {tests!r})
 from chains import chain_summaries
 from dynamics import rk4_kernel
 from dynamics.multi_dof import kernel as multi_dof_kernel
-from dynamics.sweep import ensemble
 chain_summaries({design!r}, {cache!r}, "report")
 kernels = {{"rk4_kernel.integrate": rk4_kernel.integrate, "rk4_kernel._split_step": rk4_kernel._split_step,
-           "rk4_kernel._rk4_direct": rk4_kernel._rk4_direct, "ensemble.run_one": ensemble.run_one,
-           "ensemble.run_ensemble": ensemble.run_ensemble, "multi_dof.kernel.integrate": multi_dof_kernel.integrate}}
+           "rk4_kernel._rk4_direct": rk4_kernel._rk4_direct, "multi_dof.kernel.integrate": multi_dof_kernel.integrate}}
 print(json.dumps({{name: {{"misses": sum(k.stats.cache_misses.values()), "hits": sum(k.stats.cache_hits.values()),
                          "specialisations": len(k.signatures)}} for name, k in kernels.items()}}))
 """
@@ -48,7 +46,8 @@ def test_the_stages_compile_nothing_after_the_warm_up(tmp_path):
     stats = json.loads(out.stdout.strip().splitlines()[-1])
     assert {name: s["misses"] for name, s in stats.items()} == {name: 0 for name in stats}, stats
     # the kernels the stages call were loaded from the warm-up's cache (not merely left uncalled)
-    for name in ("rk4_kernel.integrate", "ensemble.run_ensemble", "multi_dof.kernel.integrate"):
+    for name in ("rk4_kernel.integrate", "multi_dof.kernel.integrate"):
         assert stats[name]["hits"] >= 1, stats
-    # the time response and every sweep run share one compiled loop (dynamics.sweep.ensemble.SHARED_ARGUMENTS)
+    # the time response and every sweep run share one compiled loop (dynamics.sweep.ensemble.SHARED_ARGUMENTS;
+    # the sweep's runs are calls of it from Python threads, dynamics/sweep/ensemble.py)
     assert stats["rk4_kernel.integrate"]["specialisations"] == 1, stats
