@@ -1,8 +1,8 @@
 """One computation per cache key: a lock file beside the entry, with a stale-lock timeout.
 
-The run that creates ``<key>.lock`` (``O_CREAT | O_EXCL``) computes; a second run of the
-same key waits for the file to go and then reads the entry. The holder refreshes the file's
-time every :data:`HEARTBEAT_S`; a lock not refreshed for ``stale_s`` (a run killed on another
+The run that creates ``<key>.lock`` (a hard link to its holder's record, which fails if the
+file exists) computes; a second run of the same key waits for the file to go and then reads the
+entry. The holder refreshes the file's time every :data:`HEARTBEAT_S`; a lock not refreshed for ``stale_s`` (a run killed on another
 host), or held by a process that no longer exists on this host, is broken.
 """
 from __future__ import annotations
@@ -50,12 +50,16 @@ def is_stale(path: Path, stale_s: float = STALE_S) -> bool:
 
 
 def _try_create(path: Path) -> bool:
+    """Take the lock: its file appears with the holder already written (a temporary file hard-linked
+    to ``path``, which fails if the lock exists), so a waiting run never reads it half written."""
+    tmp = path.with_name(f"{path.name}.{os.getpid()}-{threading.get_ident()}.tmp")
+    tmp.write_text(json.dumps({"pid": os.getpid(), "host": socket.gethostname(), "since": time.time()}))
     try:
-        fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        os.link(tmp, path)
     except FileExistsError:
         return False
-    with os.fdopen(fd, "w") as fh:
-        json.dump({"pid": os.getpid(), "host": socket.gethostname(), "since": time.time()}, fh)
+    finally:
+        tmp.unlink(missing_ok=True)
     return True
 
 
