@@ -240,6 +240,8 @@ def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=
                     failure = failure or exc
                     continue
                 finish(st, seen, rep, t0)
+        if failure is not None:               # the failed stage was the last one running
+            raise failure
     finally:
         try:
             if lanes is not None:             # an error or Ctrl-C: the stages running finish first
