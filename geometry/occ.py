@@ -161,11 +161,8 @@ def loft(sec: dict, which: str, max_degree: int = -1, scale: float = 1.0) -> dic
     occ = gmsh.model.occ
     order = sec["order"]
     K = len(sec["z"])
-    cuts = [0, *_breaks(sec), K - 1]
-    if len(cuts) > 2:        # the model's entities before this loft (what it leaves unused is removed)
-        occ.synchronize()
-        before = {d: {t for _, t in gmsh.model.getEntities(d)} for d in (0, 1, 2)}
     wires = [_add_wire(occ, sec, k, order, scale) for k in range(K)]
+    cuts = [0, *_breaks(sec), K - 1]
     if len(cuts) == 2:
         out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
         vols = [t for d, t in out if d == 3]
@@ -176,17 +173,10 @@ def loft(sec: dict, which: str, max_degree: int = -1, scale: float = 1.0) -> dic
             faces += [t for d, t in out if d == 2]
         faces += [occ.addPlaneSurface([wires[0]]), occ.addPlaneSurface([wires[-1]])]
         vols = [occ.addVolume([occ.addSurfaceLoop(faces, sewing=True)])]
-        # the sewn loop holds copies of the pieces' faces and edges: the originals would be meshed
-        # on their own, on the volume's points (gmsh: "mesh edges from different curves share nodes")
+        # the sewn loop holds copies of the pieces' faces: the originals would be meshed on their own
         occ.synchronize()
-        used = {(d, abs(t)) for d, t in gmsh.model.getBoundary([(3, vols[0])], combined=False, oriented=False,
-                                                               recursive=True)}
-        faces_v = [t for _, t in gmsh.model.getBoundary([(3, vols[0])], combined=False, oriented=False)]
-        used |= {(2, abs(t)) for t in faces_v}
-        used |= {(1, abs(t)) for _, t in gmsh.model.getBoundary([(2, f) for f in faces_v], combined=False,
-                                                                oriented=False)}
-        for d in (2, 1, 0):
-            occ.remove([(d, t) for _, t in gmsh.model.getEntities(d) if t not in before[d] and (d, t) not in used])
+        used = {t for _, t in gmsh.model.getBoundary([(3, vols[0])], oriented=False)}
+        occ.remove([(2, t) for t in faces if t not in used])
     occ.synchronize()
     if len(vols) != 1:
         raise GeometryError(f"{which}: the loft gave {len(vols)} volumes, expected 1")
