@@ -8,12 +8,6 @@ not ruled) lofts the wires into one volume with one B-spline face per section se
 the two planar end faces.  The lofted flank faces are open patches (no seam, no pole) because
 each flank is one edge of every wire.
 
-OCC's smooth loft approximates all its stations by one B-spline (degree up to 8) along z, which
-cannot follow sections that kink along z: where the section dict lists such stations
-(``loft_breaks``) the runs of stations between them are lofted separately, as open shells that
-share the wires of the break stations, and sewn into one volume with the two end planes (a
-segment is then one face per run).
-
 Faces are classified afterwards by sampling each face and finding the nearest section
 segment (a KD-tree over the section points), so the result does not depend on the order in
 which OpenCASCADE returns them.
@@ -140,8 +134,7 @@ def loft(sec: dict, which: str, max_degree: int = -1, scale: float = 1.0) -> dic
     ``sec``: the sections of a gear type (the keys of
     :func:`geometry.circular_arc.solids.tooth_sections`: ``order``, ``segments``, ``arc_centres``,
     ``z``, ``names``, ``kinds`` {segment: 'arc0' / 'arc' / 'line' / 'spline'}, optionally
-    ``groups`` (the group names), ``classify_segments``, ``exact_z_range``, ``loft_breaks`` (interior
-    stations where the sections kink along z: the loft is split there, see the module docstring)).
+    ``groups`` (the group names), ``classify_segments``, ``exact_z_range``).
 
     The caller owns gmsh (``gmsh.initialize()`` and ``gmsh.model.add(...)`` done); the model
     is synchronised on return.  Body frame of the member; coordinates are the sections' metres

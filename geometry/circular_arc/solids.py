@@ -127,9 +127,7 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
         ``relief`` (K, 2) bool, flank continued by its straight relief toward the root;
         ``extrapolated`` (K,) bool, station copied from the nearest complete station along the
         tooth helix because the flanks do not reach mid-depth there (crossed-axes gear, one face
-        end); ``exact_z_range`` (z_min, z_max) of the complete stations; ``loft_breaks`` the
-        interior stations where the sections kink along z (:func:`_kink_stations`, and where a
-        continuation starts), at which :func:`geometry.occ.loft` splits the solid;
+        end); ``exact_z_range`` (z_min, z_max) of the complete stations;
         ``radii`` dict (r_in, r_root, r_tip, fillet, chamfer); ``which``; ``root_mode``
         'circle' (fillet to the root circle) or 'boundary' (V-bottomed space: fillet to the
         sector side).
@@ -334,6 +332,8 @@ def _kink_stations(flanks, trimmed, r_mid):
     K = trimmed.shape[0]
     out = set()
     for fl in flanks:
+        if not hasattr(fl, "xy_s"):
+            continue
         g = np.hypot(fl.xy_s[:, 0], fl.xy_s[:, 1]) - r_mid
         for k in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
             t = g[k] / (g[k] - g[k + 1])
