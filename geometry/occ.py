@@ -65,19 +65,12 @@ def _polyline_distance(P, Q):
     return np.min(np.linalg.norm(P[:, None] - X, axis=-1), axis=1)
 
 
-def _breaks(sec):
-    """The interior stations at which the loft is split (``sec["loft_breaks"]``), sorted."""
-    K = len(sec["z"])
-    return sorted({int(k) for k in sec.get("loft_breaks", ()) if 0 < int(k) < K - 1})
-
-
 def _end_curve_segment(gmsh, sec, s, tol_end, scale):
-    """Section segment of a lofted face from its edges in the end planes of its piece (the section
-    curves of the first and last station, and of the stations the loft is split at): the segment
-    whose polyline there is nearest their points, or None if the face has no edge in such a plane."""
+    """Section segment of a lofted face from its edges in the end planes (the section curves of
+    the first and last station): the segment whose polyline there is nearest their points, or
+    None if the face has no edge in an end plane."""
     order = sec["order"]
-    K = len(sec["z"])
-    z_end = {k: sec["z"][k] * scale for k in (0, K - 1, *_breaks(sec))}
+    z_end = {0: sec["z"][0] * scale, len(sec["z"]) - 1: sec["z"][-1] * scale}
     score = np.zeros(len(order))
     found = False
     t = np.linspace(0.2, 0.8, 5)
@@ -94,8 +87,8 @@ def _end_curve_segment(gmsh, sec, s, tol_end, scale):
 def classify_faces(gmsh, sec, surfaces, tol_end, scale=1.0):
     """Group name of each surface tag.
 
-    A lofted face is the section segment whose curve at the first / last station of its piece
-    (:func:`loft`) is its edge in that plane (:func:`_end_curve_segment`); a face with no such edge (one that OCC split
+    A lofted face is the section segment whose curve at the first / last station is its edge in
+    that end plane (:func:`_end_curve_segment`); a face with no such edge (one that OCC split
     between stations) goes to the nearest segment of its sample points (majority).  The segment
     points are ``sec["classify_segments"]`` if given (e.g. sampled at more z than the lofted
     stations, where a twisted section moves across short segments between them).  (The nearest-
@@ -155,21 +148,8 @@ def loft(sec: dict, which: str, max_degree: int = -1, scale: float = 1.0) -> dic
     order = sec["order"]
     K = len(sec["z"])
     wires = [_add_wire(occ, sec, k, order, scale) for k in range(K)]
-    cuts = [0, *_breaks(sec), K - 1]
-    if len(cuts) == 2:
-        out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
-        vols = [t for d, t in out if d == 3]
-    else:
-        faces = []
-        for a, b in zip(cuts[:-1], cuts[1:]):
-            out = occ.addThruSections(wires[a:b + 1], makeSolid=False, makeRuled=False, maxDegree=max_degree)
-            faces += [t for d, t in out if d == 2]
-        faces += [occ.addPlaneSurface([wires[0]]), occ.addPlaneSurface([wires[-1]])]
-        vols = [occ.addVolume([occ.addSurfaceLoop(faces, sewing=True)])]
-        # the sewn loop holds copies of the pieces' faces: the originals would be meshed on their own
-        occ.synchronize()
-        used = {t for _, t in gmsh.model.getBoundary([(3, vols[0])], oriented=False)}
-        occ.remove([(2, t) for t in faces if t not in used])
+    out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
+    vols = [t for d, t in out if d == 3]
     occ.synchronize()
     if len(vols) != 1:
         raise GeometryError(f"{which}: the loft gave {len(vols)} volumes, expected 1")
