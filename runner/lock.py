@@ -2,8 +2,9 @@
 
 The run that creates ``<key>.lock`` (a hard link to its holder's record, which fails if the
 file exists) computes; a second run of the same key waits for the file to go and then reads the
-entry. The holder refreshes the file's time every :data:`HEARTBEAT_S`; a lock not refreshed for ``stale_s`` (a run killed on another
-host), or held by a process that no longer exists on this host, is broken.
+entry. The holder refreshes the file's time every :data:`HEARTBEAT_S`; a lock not refreshed for
+``stale_s`` (a run killed on another host), or held by a process that no longer exists on this
+host, is broken.
 """
 from __future__ import annotations
 

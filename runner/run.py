@@ -183,8 +183,9 @@ def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=
 
     def start(st):
         """Compute ``st`` (in a lane, or here), or take it from the cache."""
-        rep, seen, t0 = StageReport(st.name, keys[st.name], "cached"), view(design, st), time.perf_counter()
-        if st.name not in computing:         # the stage sees only the sections it declares
+        rep, t0 = StageReport(st.name, keys[st.name], "cached"), time.perf_counter()
+        seen = view(design, st)              # the stage sees only the sections it declares
+        if st.name not in computing:
             finish(st, seen, rep, t0)
             return
         forced = force in ("all", st.name)
@@ -225,12 +226,8 @@ def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=
                     break
                 waiting.remove(st)
                 start(st)
-            if not running:
-                if failure is not None:
-                    raise failure
-                if waiting:                   # cannot happen with the registry's order
-                    raise RuntimeError(f"stages {[s.name for s in waiting]} wait for stages that never run")
-                continue
+            if not running:                   # a stage failed, or none is left to start
+                break
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             for fut in done:
                 st, seen, rep, t0 = running.pop(fut)
@@ -240,8 +237,10 @@ def run(design, stages, cache, results_root, jobs=1, force=None, dask_scheduler=
                     failure = failure or exc
                     continue
                 finish(st, seen, rep, t0)
-        if failure is not None:               # the failed stage was the last one running
+        if failure is not None:
             raise failure
+        if waiting:                           # cannot happen with the registry's order
+            raise RuntimeError(f"stages {[s.name for s in waiting]} wait for stages that never run")
     finally:
         try:
             if lanes is not None:             # an error or Ctrl-C: the stages running finish first
