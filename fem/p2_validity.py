@@ -108,6 +108,8 @@ def straighten_folded(mesh, ratio_min: float = JACOBIAN_RATIO_MIN, max_rounds: i
     r = jacobian_ratio_bound(X, nodes)
     before = float(r.min())
     n_below = int((r < ratio_min).sum())
+    on_boundary = np.zeros(edges.shape[1], bool)
+    on_boundary[np.unique(mesh.f2e[:, mesh.boundary_facets()])] = True
     done = np.zeros(edges.shape[1], bool)       # edges put on their midpoint
     moved = np.zeros(edges.shape[1], bool)      # ... of which were curved
     rounds = 0
@@ -116,8 +118,7 @@ def straighten_folded(mesh, ratio_min: float = JACOBIAN_RATIO_MIN, max_rounds: i
         if rounds == max_rounds:
             raise RuntimeError(f"P2 repair: {bad.size} elements still below a scaled Jacobian of {ratio_min} "
                                f"after {max_rounds} rounds")
-        e = np.unique(mesh.t2e[:, bad])
-        e = e[~done[e]]
+        e = _edges_to_straighten(mesh.t2e[:, bad], done, on_boundary)
         if e.size == 0:
             raise RuntimeError(f"P2 repair: {bad.size} straight-sided elements with a scaled Jacobian below "
                                f"{ratio_min} (min {r[bad].min():.3g}): inverted or degenerate corners")
@@ -132,4 +133,16 @@ def straighten_folded(mesh, ratio_min: float = JACOBIAN_RATIO_MIN, max_rounds: i
         bad = np.flatnonzero(r < ratio_min)
     return X, dict(jacobian_ratio_min_before=before, jacobian_ratio_min=float(r.min()),
                    elements_below_jacobian_ratio=n_below, edges_straightened_for_validity=int(moved.sum()),
+                   boundary_edges_straightened=int((moved & on_boundary).sum()),
                    straightening_rounds=rounds)
+
+
+def _edges_to_straighten(t2e_bad, done, on_boundary):
+    """The edges of the failing elements (their columns ``t2e_bad`` (6, m)) to put on their
+    midpoints this round: an element's interior edges while it has curved ones left, its boundary
+    edges only after those (so the boundary keeps the CAD surface wherever straightening the
+    inside is enough: a straightened flank facet is off the flank by its sag)."""
+    todo = ~done[t2e_bad]
+    inner = todo & ~on_boundary[t2e_bad]
+    take = np.where(inner.any(axis=0), inner, todo)
+    return np.unique(t2e_bad[take])

@@ -100,12 +100,19 @@ def prepare_body(pair, which: str, path_points, spec: MeshSpec, E: float, nu: fl
     t_assemble = time.perf_counter() - t0 - t_mesh
     facets = candidate_facets(vm, path_points, candidate_radius)
 
+    off_flank = []
+
     def normal_fn(X):
         _, n, _, _, d = project_to_flank(pair, which, X)
+        off_flank.append(d)
         return n
 
     surf = prepare_surface(body, facets, normal_fn=normal_fn,
                            depth=near_field_model(near_field).depth(spec.h_contact))
+    # a candidate node's distance from the analytic flank: 0 where projected, the chord's sag at
+    # the mid-side nodes of an edge the P2 repair straightened (fem.p2_validity)
+    offset = off_flank[-1] if off_flank else np.zeros(surf.nodes.size)
+    quality["contact_flank_offset_max_m"] = float(offset.max(initial=0.0))
     t_fact = t_assemble + body.factorise_s
     t_infl = time.perf_counter() - t0 - t_mesh - t_fact
     body.free_memory()
@@ -118,7 +125,7 @@ def prepare_body(pair, which: str, path_points, spec: MeshSpec, E: float, nu: fl
     return dict(which=which, doflocs=vm.mesh.doflocs, t=vm.mesh.t, groups=vm.nodes, facets=vm.facets,
                 fixed_nodes=fixed, n_dofs=vm.n_dofs, quality=quality,
                 surface=dict(table=surf.table, nodes=surf.nodes, X=surf.X, normals=surf.normals, G=surf.G,
-                             G_far=surf.G_far),
+                             G_far=surf.G_far, offset=offset),
                 timing=dict(mesh_s=t_mesh, assemble_factorise_s=t_fact, influence_s=t_infl,
                             n_influence_solves=int(surf.nodes.size)))
 
@@ -133,7 +140,20 @@ def restrict_surface(surface: dict, centre, radius) -> dict:
     G_far = surface.get("G_far")
     return dict(table=inv.reshape(sub.shape), nodes=surface["nodes"][loc], X=X[:, loc],
                 normals=surface["normals"][:, loc], G=surface["G"][np.ix_(loc, loc)],
-                G_far=None if G_far is None else G_far[np.ix_(loc, loc)], local=loc)
+                G_far=None if G_far is None else G_far[np.ix_(loc, loc)], offset=_offset(surface)[loc], local=loc)
+
+
+def _offset(surface: dict) -> np.ndarray:
+    """Distance [m] of each node of a candidate surface from the analytic flank (zeros if not kept)."""
+    return surface.get("offset", np.zeros(surface["nodes"].size))
+
+
+def _on_meshed_flank(surface: dict, loc, tol):
+    """Whether located points (``loc``: facet, xi, eta, distance) lie on the meshed flank: within
+    ``tol`` of it, more by the facet's own distance from the analytic flank (a straightened facet
+    is a chord, off the flank by its sag)."""
+    facet, d = loc[0], loc[3]
+    return d <= tol + _offset(surface)[surface["table"][facet]].max(axis=1)
 
 
 def _surface(d: dict) -> ContactSurface:
@@ -356,7 +376,7 @@ def contact_data(pair, phi1, surf1: dict, surf2: dict, torque, E, nu, spacing, g
     loc2 = tuple(pts[k] for k in ("facet2", "xi2", "eta2", "d2"))
     # the analytic point must lie on the meshed flank (not beyond the candidate band, nor on a
     # flank extension where the envelope is not the built face)
-    ok = pts["ok"] & (loc1[3] <= locate_tol) & (loc2[3] <= locate_tol)
+    ok = pts["ok"] & _on_meshed_flank(surf1, loc1, locate_tol) & _on_meshed_flank(surf2, loc2, locate_tol)
     okc = ok.reshape(-1, nsub2)
     if partial_cells:
         # a cell cut by a face or tip edge keeps its sub-points on both members (its area and

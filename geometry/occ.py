@@ -8,6 +8,12 @@ not ruled) lofts the wires into one volume with one B-spline face per section se
 the two planar end faces.  The lofted flank faces are open patches (no seam, no pole) because
 each flank is one edge of every wire.
 
+OCC's smooth loft approximates all its stations by one B-spline (degree up to 8) along z, which
+cannot follow sections that kink along z: where the section dict lists such stations
+(``loft_breaks``) the runs of stations between them are lofted separately, as open shells that
+share the wires of the break stations, and sewn into one volume with the two end planes (a
+segment is then one face per run).
+
 Faces are classified afterwards by sampling each face and finding the nearest section
 segment (a KD-tree over the section points), so the result does not depend on the order in
 which OpenCASCADE returns them.
@@ -65,12 +71,19 @@ def _polyline_distance(P, Q):
     return np.min(np.linalg.norm(P[:, None] - X, axis=-1), axis=1)
 
 
+def _breaks(sec):
+    """The interior stations at which the loft is split (``sec["loft_breaks"]``), sorted."""
+    K = len(sec["z"])
+    return sorted({int(k) for k in sec.get("loft_breaks", ()) if 0 < int(k) < K - 1})
+
+
 def _end_curve_segment(gmsh, sec, s, tol_end, scale):
-    """Section segment of a lofted face from its edges in the end planes (the section curves of
-    the first and last station): the segment whose polyline there is nearest their points, or
-    None if the face has no edge in an end plane."""
+    """Section segment of a lofted face from its edges in the end planes of its piece (the section
+    curves of the first and last station, and of the stations the loft is split at): the segment
+    whose polyline there is nearest their points, or None if the face has no edge in such a plane."""
     order = sec["order"]
-    z_end = {0: sec["z"][0] * scale, len(sec["z"]) - 1: sec["z"][-1] * scale}
+    K = len(sec["z"])
+    z_end = {k: sec["z"][k] * scale for k in (0, K - 1, *_breaks(sec))}
     score = np.zeros(len(order))
     found = False
     t = np.linspace(0.2, 0.8, 5)
@@ -87,8 +100,8 @@ def _end_curve_segment(gmsh, sec, s, tol_end, scale):
 def classify_faces(gmsh, sec, surfaces, tol_end, scale=1.0):
     """Group name of each surface tag.
 
-    A lofted face is the section segment whose curve at the first / last station is its edge in
-    that end plane (:func:`_end_curve_segment`); a face with no such edge (one that OCC split
+    A lofted face is the section segment whose curve at the first / last station of its piece
+    (:func:`loft`) is its edge in that plane (:func:`_end_curve_segment`); a face with no such edge (one that OCC split
     between stations) goes to the nearest segment of its sample points (majority).  The segment
     points are ``sec["classify_segments"]`` if given (e.g. sampled at more z than the lofted
     stations, where a twisted section moves across short segments between them).  (The nearest-
@@ -127,7 +140,8 @@ def loft(sec: dict, which: str, max_degree: int = -1, scale: float = 1.0) -> dic
     ``sec``: the sections of a gear type (the keys of
     :func:`geometry.circular_arc.solids.tooth_sections`: ``order``, ``segments``, ``arc_centres``,
     ``z``, ``names``, ``kinds`` {segment: 'arc0' / 'arc' / 'line' / 'spline'}, optionally
-    ``groups`` (the group names), ``classify_segments``, ``exact_z_range``).
+    ``groups`` (the group names), ``classify_segments``, ``exact_z_range``, ``loft_breaks`` (interior
+    stations where the sections kink along z: the loft is split there, see the module docstring)).
 
     The caller owns gmsh (``gmsh.initialize()`` and ``gmsh.model.add(...)`` done); the model
     is synchronised on return.  Body frame of the member; coordinates are the sections' metres
@@ -147,9 +161,32 @@ def loft(sec: dict, which: str, max_degree: int = -1, scale: float = 1.0) -> dic
     occ = gmsh.model.occ
     order = sec["order"]
     K = len(sec["z"])
+    cuts = [0, *_breaks(sec), K - 1]
+    if len(cuts) > 2:        # the model's entities before this loft (what it leaves unused is removed)
+        occ.synchronize()
+        before = {d: {t for _, t in gmsh.model.getEntities(d)} for d in (0, 1, 2)}
     wires = [_add_wire(occ, sec, k, order, scale) for k in range(K)]
-    out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
-    vols = [t for d, t in out if d == 3]
+    if len(cuts) == 2:
+        out = occ.addThruSections(wires, makeSolid=True, makeRuled=False, maxDegree=max_degree)
+        vols = [t for d, t in out if d == 3]
+    else:
+        faces = []
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            out = occ.addThruSections(wires[a:b + 1], makeSolid=False, makeRuled=False, maxDegree=max_degree)
+            faces += [t for d, t in out if d == 2]
+        faces += [occ.addPlaneSurface([wires[0]]), occ.addPlaneSurface([wires[-1]])]
+        vols = [occ.addVolume([occ.addSurfaceLoop(faces, sewing=True)])]
+        # the sewn loop holds copies of the pieces' faces and edges: the originals would be meshed
+        # on their own, on the volume's points (gmsh: "mesh edges from different curves share nodes")
+        occ.synchronize()
+        used = {(d, abs(t)) for d, t in gmsh.model.getBoundary([(3, vols[0])], combined=False, oriented=False,
+                                                               recursive=True)}
+        faces_v = [t for _, t in gmsh.model.getBoundary([(3, vols[0])], combined=False, oriented=False)]
+        used |= {(2, abs(t)) for t in faces_v}
+        used |= {(1, abs(t)) for _, t in gmsh.model.getBoundary([(2, f) for f in faces_v], combined=False,
+                                                                oriented=False)}
+        for d in (2, 1, 0):
+            occ.remove([(d, t) for _, t in gmsh.model.getEntities(d) if t not in before[d] and (d, t) not in used])
     occ.synchronize()
     if len(vols) != 1:
         raise GeometryError(f"{which}: the loft gave {len(vols)} volumes, expected 1")

@@ -149,11 +149,19 @@ def test_occ_single_volume_groups_and_mass(key, gmsh_session):
     inner = "bore" if "pinion" in key else "rim"
     for name in ("drive_flank", "coast_flank", "tip", "root", inner, "sides", "ends"):
         assert len(g[name]) > 0, name
-    assert len(g["drive_flank"]) == 1          # one face, no seam on the contact flank (FE)
-    assert 1 <= len(g["coast_flank"]) <= 2     # OCC may split the 168-deg twisted coast flank of HX2
-    assert len(g["ends"]) == 2 and len(g["sides"]) == 2
+    # one face per run of stations between the loft breaks (geometry.occ.loft), no seam on the
+    # contact flank (FE): the HX2 gear in 4 runs (breaks where the relief start crosses mid-depth
+    # and at the trimmed station), the others in 1
+    runs = len(b["sections"].get("loft_breaks", ())) + 1
+    assert runs == (4 if key == "hx2-gear" else 1)
+    assert len(g["drive_flank"]) == runs
+    assert runs <= len(g["coast_flank"]) <= 2 * runs     # OCC may split the 168-deg twisted coast flank of HX2
+    assert len(g["ends"]) == 2 and len(g["sides"]) == 2 * runs
     _, faces = gmsh.model.getAdjacencies(3, b["volume"])
     assert sorted(int(f) for f in faces) == sorted(t for v in g.values() for t in v)
+    # a closed shell: every edge of the volume bounds exactly two of its faces (the runs sewn)
+    edges = [abs(e) for f in faces for _, e in gmsh.model.getBoundary([(2, int(f))], combined=False, oriented=False)]
+    assert set(np.unique(edges, return_counts=True)[1]) == {2}
     # OCC mass vs Simpson over stations of section areas with a finer profile sampling, at twice
     # the stations (the gear's face ends change shape along z: Simpson over the 33 lofted stations
     # is itself 7e-5 off on HX2 with the carried coast flank, 65 stations 0.5e-5)
@@ -161,6 +169,27 @@ def test_occ_single_volume_groups_and_mass(key, gmsh_session):
     fine = solids.tooth_sections(gp, which, 65, 193)
     v_ref = section_volume(fine)
     assert abs(gocc.occ_mass(b["volume"]) / v_ref - 1) < 5e-5
+
+
+def test_gear_relief_starts_where_the_exact_tangent_reaches_the_steepness_limit():
+    """The HX2 gear's drive relief starts between the u grid points (it jumped by a grid step
+    from station to station) and continues the exact flank's tangent there.  Reference: the
+    tangent of the exact transverse curve by central differences of points solved on the
+    analytic surface (transverse_flank.transverse_curve), not the normals the start is found from."""
+    from geometry.circular_arc.transverse_flank import transverse_curve
+    gp, which = _case("hx2-gear")
+    drive, _, _ = solids._carried_flanks(gp, which, 33, 1.4, 0.01)
+    u = drive.u_ext
+    assert np.abs(np.round(u / 0.01) * 0.01 - u).max() > 1e-3          # off the grid
+    assert np.abs(np.diff(u, 2)).max() < 1e-3                          # smooth along z (a grid step was 1e-2)
+    h = 1e-5
+    P = np.stack([transverse_curve(gp, drive.name, drive.z[k:k + 1], np.array([u[k] - h, u[k], u[k] + h]))[1][0]
+                  for k in range(len(u))])
+    assert np.abs(P[:, 1, :2] - drive.xy_s).max() < 1e-10              # the relief starts on the exact curve
+    t_ref = (P[:, 2, :2] - P[:, 0, :2]) / (2 * h)
+    cross = t_ref[:, 0] * drive.dxy_s[:, 1] - t_ref[:, 1] * drive.dxy_s[:, 0]
+    sin = cross / (np.linalg.norm(t_ref, axis=-1) * np.linalg.norm(drive.dxy_s, axis=-1))
+    assert np.abs(sin).max() < 1e-6                                    # along the exact tangent (C1)
 
 
 def _closest_on_surface(gp, name, X, th0, u0, iters=30):
@@ -189,11 +218,13 @@ def test_occ_drive_flank_on_analytic_surface(key, gmsh_session):
     gp, which = _case(key)
     b = built(key, gmsh_session)
     s = b["sections"]
-    tag = b["surfaces"]["drive_flank"][0]
-    lo, hi = gmsh.model.getParametrizationBounds(2, tag)
-    g = np.linspace(0.03, 0.97, 9)
-    U, V = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]), indexing="ij")
-    X = np.asarray(gmsh.model.getValue(2, tag, np.stack([U.ravel(), V.ravel()], -1).ravel())).reshape(-1, 3)
+    X = []
+    for tag in b["surfaces"]["drive_flank"]:        # one face per run of stations (geometry.occ.loft)
+        lo, hi = gmsh.model.getParametrizationBounds(2, tag)
+        g = np.linspace(0.03, 0.97, 9)
+        U, V = np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1]), indexing="ij")
+        X.append(np.asarray(gmsh.model.getValue(2, tag, np.stack([U.ravel(), V.ravel()], -1).ravel())).reshape(-1, 3))
+    X = np.concatenate(X)
     # only the exact stations (not the helical continuation at a crossed-axes gear face end)
     z0, z1 = s["exact_z_range"]
     h = s["z"][1] - s["z"][0]
@@ -214,33 +245,29 @@ def test_occ_drive_flank_on_analytic_surface(key, gmsh_session):
         assert np.nanmedian(d) < 2e-6
 
 
-#: The HX2 gear's loft misses its exact flanks midway between the stations at the face ends:
-#: drive 19.7 um in the last interval of 33 stations (r 80.5-81.6 mm), coast 26 um in the first.
-#: There the gear's drive flank is exact only above a straight relief whose junction climbs 3 mm
-#: of radius over the last 6.5 mm of face, and the flank's root end point kinks along z (second
-#: differences up to 40 um between stations; one station's chamfer start 11 um below its
-#: neighbours'), which OCC's approximating loft does not follow. Until 4f4cece these intervals
-#: lay outside ``exact_z_range`` and were not checked (then: drive 6.6 um, coast 2.2 um, the
-#: interior intervals the same as now). 65 stations: drive 4.3 um, coast 15.5 um. The FE moves the
-#: drive-flank nodes onto the analytic flank, but only those within fem.tooth_mesh.PROJECT_TOL =
-#: 20 um of it: 19.7 um is inside with 0.3 um to spare. The default design's gear: 0.3 / 2.9 um.
-HX2_GEAR_FACE_ENDS = "HX2 gear loft at the face ends: 20-26 um off its exact flanks (see the comment above)"
+#: The HX2 gear's loft at its face ends (33 stations, 65 check stations: the slow tier) followed its
+#: exact flanks to only 19.7 um (drive, last interval, r 80.5-81.6 mm) and 26 um (coast, first
+#: interval) until the sections stopped kinking along z where they need not and the loft was split
+#: where they must (geometry.occ.loft, ``loft_breaks``): the relief start lay on the u grid and
+#: jumped from station to station (now solved between grid points, transverse_flank._Flank._junction);
+#: the mid-depth angle the coast follows turns from the envelope's to the relief's where the relief
+#: start crosses mid-depth (C1 along z); a station trimmed below the chamfer start lies 11 um below its
+#: neighbours. Now 1.7 um / 0.2 um (the design's 0.05 m_n fillets: 2.1 / 0.2 um); the default gear
+#: 1.2 / 0.7 um (0.3 / 2.9 um in one piece), HX1's 0.6 / 0.06 um (2.4 / 5.9 um).
 
 
-# the HX2 gear's strict xfail runs in the slow tier (65 loft-check stations: 6-12 s)
-@pytest.mark.parametrize("key", [pytest.param(k, marks=[pytest.mark.xfail(strict=True, reason=HX2_GEAR_FACE_ENDS),
-                                                        pytest.mark.slow])
-                                 if k == "hx2-gear" else k for k in CASES])
+# the HX2 gear runs in the slow tier (65 loft-check stations)
+@pytest.mark.parametrize("key", [pytest.param(k, marks=pytest.mark.slow) if k == "hx2-gear" else k for k in CASES])
 def test_occ_flank_deviation_midway(key, gmsh_session):
     gp, which = _case(key)
     b = built(key, gmsh_session)
     dev = gocc.flank_deviation(gp, which, b, "drive_flank", n_check=300)
-    # HX2 gear at 33 stations, off the face ends: up to 6.6 um (faces on the common perpendicular); the FE stage projects
-    # flank nodes onto the analytic surface and takes gaps from it, so the loft need not be exact
+    # the FE stage projects flank nodes onto the analytic surface and takes gaps from it, so the
+    # loft need not be exact; the HX2 gear's limit is the issue's 5 um (it reads 1.7 um)
     assert dev["n"] >= 100 and dev["max_m"] < (5e-6 if key == "hx2-gear" else 2e-6)
     dev = gocc.flank_deviation(gp, which, b, "coast_flank", n_check=300)
     # the gear's coast follows the drive flank's twist, which turns from the envelope's to the
-    # helical continuation's at the end of the exact range: 2.9 um in the interval before it (HX2)
+    # relief's where the relief start crosses mid-depth: a loft break there (0.2 um on HX2)
     assert dev["max_m"] < (5e-6 if key == "hx2-gear" else 2e-6)
 
 

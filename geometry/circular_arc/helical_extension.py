@@ -78,4 +78,12 @@ def _extend_helically(s, z, idx):
     out["u_limits"] = {k: tuple(np.where(ext, np.nan, a[src_k]) for a in v) for k, v in s["u_limits"].items()}
     out["extrapolated"] = ext
     out["exact_z_range"] = (float(zc[0]), float(zc[-1]))
+    # the complete block's breaks at their stations, and the block's ends (the continuation
+    # freezes the shape from there: a kink along z, geometry.occ.loft)
+    out["loft_breaks"] = _with_breaks(tuple(int(idx[k]) for k in s.get("loft_breaks", ())), (idx[0], idx[-1]), K)
     return out
+
+
+def _with_breaks(breaks, more, K):
+    """The sorted interior stations (0 < k < K - 1) of ``breaks`` and ``more``."""
+    return tuple(sorted({int(k) for k in (*breaks, *more) if 0 < k < K - 1}))

@@ -75,7 +75,7 @@ def flank_deviation(gp: GearPairGeometry, which: str, built: dict, flank: str = 
     if len(X) == 0:
         raise GeometryError(f"{which}: no exact {flank} points to check")
     own = built["surfaces"][flank]
-    near = [built["segments"][s][0] for s in ("fillet_" + side, "chamfer_" + side) if built["segments"].get(s)]
+    near = [t for s in ("fillet_" + side, "chamfer_" + side) for t in built["segments"].get(s, ())]
     scale = built.get("scale", 1.0)
 
     def dist(tags, Q):                 # [m], whatever unit the solid was built in

@@ -44,7 +44,7 @@ import numpy as np
 
 from geometry.circular_arc.continued_flank import _continue_flanks, continue_drive
 from geometry.circular_arc.fillet_chamfer import _chamfer_ends, _flank_side
-from geometry.circular_arc.helical_extension import _extend_helically
+from geometry.circular_arc.helical_extension import _extend_helically, _with_breaks
 from geometry.circular_arc.pair_geometry import GearPairGeometry
 from geometry.circular_arc import surfaces
 from geometry.circular_arc.surfaces import design_point, gear_axis
@@ -127,7 +127,9 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
         ``relief`` (K, 2) bool, flank continued by its straight relief toward the root;
         ``extrapolated`` (K,) bool, station copied from the nearest complete station along the
         tooth helix because the flanks do not reach mid-depth there (crossed-axes gear, one face
-        end); ``exact_z_range`` (z_min, z_max) of the complete stations;
+        end); ``exact_z_range`` (z_min, z_max) of the complete stations; ``loft_breaks`` the
+        interior stations where the sections kink along z (:func:`_kink_stations`, and where a
+        continuation starts), at which :func:`geometry.occ.loft` splits the solid;
         ``radii`` dict (r_in, r_root, r_tip, fillet, chamfer); ``which``; ``root_mode``
         'circle' (fillet to the root circle) or 'boundary' (V-bottomed space: fillet to the
         sector side).
@@ -171,6 +173,7 @@ def tooth_sections(gp: GearPairGeometry, which: str, n_sections: int = 33, n_pro
     s["extrapolated"] = copied["drive"] & copied["coast"]
     ok = np.flatnonzero(~copied["drive"])
     s["exact_z_range"] = (float(z[ok[0]]), float(z[ok[-1]]))
+    s["loft_breaks"] = _with_breaks(s["loft_breaks"], (ok[0], ok[-1]), len(z))     # where the continuation starts
     return s
 
 
@@ -272,6 +275,7 @@ def _carried_sections(gp, which, md, n_profile, u_span, du, fillet, chamfer, opt
     s["extrapolated"] = short.copy()
     ok = np.flatnonzero(~short)
     s["exact_z_range"] = (float(z[ok[0]]), float(z[ok[-1]]))      # the relief is flagged in "exact"
+    s["loft_breaks"] = _with_breaks(s["loft_breaks"], (ok[0], ok[-1]), len(z))     # where the continuation starts
     s["coast_model"] = "carried"
     return s
 
@@ -310,6 +314,36 @@ def _carried_flanks(gp: GearPairGeometry, which: str, n_sections: int, u_span: f
     coast = _CarriedFlank.of(coast_K, z, turn, md["coast"])
     short.flags.writeable = False
     return drive, coast, short
+
+
+def _kink_stations(flanks, trimmed, r_mid):
+    """Interior stations at which the sections change non-smoothly along z: where the lofted
+    solid is split (:func:`geometry.occ.loft`, ``loft_breaks``).
+
+    * The relief start of a flank (``_Flank.xy_s``) crosses the mid-depth radius between two
+      stations: the mid-depth polar angle, which places the sector (the tooth centre c(z)) and
+      which the gear's coast follows (its twist, :func:`_carried_flanks`), turns from the exact
+      flank's to the straight relief's there, C1 but with a jump of its second derivative (HX2
+      gear: 250-850 urad per station squared, 20 um of a face-end flank midway between stations
+      for a smooth loft through it).  The station nearest the crossing (linear in the radius).
+    * A flank trimmed below the chamfer start (``trimmed``): the chamfer start follows the
+      envelope's turning point instead of the chamfer radius, a kink of the flank's tip end along
+      z (HX2 gear: one station 11 um below its neighbours).  The first and last station of each
+      run of trimmed stations.
+    """
+    K = trimmed.shape[0]
+    out = set()
+    for fl in flanks:
+        g = np.hypot(fl.xy_s[:, 0], fl.xy_s[:, 1]) - r_mid
+        for k in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
+            t = g[k] / (g[k] - g[k + 1])
+            out.add(int(k + (t > 0.5)))
+    for j in range(trimmed.shape[1]):
+        t = trimmed[:, j]
+        for k in range(1, K):
+            if t[k] != t[k - 1]:
+                out.add(k if t[k] else k - 1)
+    return tuple(sorted(k for k in out if 0 < k < K - 1))
 
 
 def _sections_at(gp, which, md, drive, coast, n_profile, fillet, chamfer, force_fillet=None, root_mode=None):
@@ -445,9 +479,11 @@ def _sections_at(gp, which, md, drive, coast, n_profile, fillet, chamfer, force_
              d_name: "drive_flank", c_name: "coast_flank",
              "chamfer_lo": "tip", "chamfer_hi": "tip", "tip": "tip"}
     names = {k: v for k, v in names.items() if k in order}
+    trimmed = np.stack([S_lo["trimmed"], S_hi["trimmed"]], -1)
     return dict(which=which, z=z, centre_angle=c, segments=seg3, order=order, arc_centres=arc_centres,
                 loop=loop, drive_side=drive_side, names=names, root_mode=root_mode,
-                trimmed=np.stack([S_lo["trimmed"], S_hi["trimmed"]], -1),
+                loft_breaks=_kink_stations((lo, hi), trimmed, r_mid),
+                trimmed=trimmed,
                 exact={"flank_lo": S_lo["exact"], "flank_hi": S_hi["exact"][:, ::-1]},
                 relief=np.stack([~S_lo["exact"].all(1), ~S_hi["exact"].all(1)], -1),
                 u_limits={"lo": (S_lo["u_fillet"], S_lo["u_chamfer"]), "hi": (S_hi["u_fillet"], S_hi["u_chamfer"])},

@@ -192,19 +192,79 @@ class _Flank:
         if np.any(js == j0):
             raise GeometryError(f"{name}: the flank is not steep toward the root at the contact curve")
         rows = np.arange(K)
-        self.j_ext = js
-        self.u_ext = u[js]
-        self.xy_s = xy[rows, js]
         fd = (xy[rows, js] - xy[rows, js - d]) / (u[js] - u[js - d])[:, None]
-        self.dxy_s = self.STRETCH * np.linalg.norm(fd, axis=-1, keepdims=True) * _tangent_from_normal(nT[rows, js], fd)
-        self.nT_s = nT[rows, js]
-        beyond = (np.arange(M)[None, :] - js[:, None]) * d > 0
+        self.u_ext, self.xy_s, self.nT_s, fd, js = self._junction(xy, nT, js, d, steep, fd)
+        self.j_ext = js
+        self.dxy_s = self.STRETCH * np.linalg.norm(fd, axis=-1, keepdims=True) * _tangent_from_normal(self.nT_s, fd)
+        beyond = (u[None, :] - self.u_ext[:, None]) * d > 0
         du = (u[None, :] - self.u_ext[:, None])
         xy = np.where(beyond[..., None], self.xy_s[:, None] + du[..., None] * self.dxy_s[:, None], xy)
         nT = np.where(beyond[..., None], self.nT_s[:, None], nT)
         self.exact = ~beyond & np.isfinite(self.theta)
         self.xy, self.nT = xy, nT
         self.rad = np.hypot(xy[..., 0], xy[..., 1])
+
+    def _junction(self, xy, nT, js, d, steep, fd, h=1e-4):
+        """Start of the straight relief where the exact in-plane tangent's radial component falls
+        to ``steep``, between the grid points (per station).
+
+        The grid scan (chords between grid points) puts the last steep point on the u grid, so the
+        relief start jumped by a grid step from station to station and the relief, the fillet on it
+        and the mid-depth angle the gear's coast follows kinked along z (HX2 gear: second
+        differences of the flank's root end up to 40 um between stations, a lofted flank 20-26 um
+        off at the face ends).  Here the crossing of the tangent's radial component (from the exact
+        normals) is bracketed at the grid points around the scan's last steep point and solved on
+        the exact curve; the relief tangent and speed are taken there.  Stations without such a
+        bracket keep the grid point.
+
+        Returns u_ext (K,), the exact point xy_s and normal nT_s there (K, 2), dxy/du there (K, 2)
+        and the last exact grid index (K,).
+        """
+        K, M = self.theta.shape
+        u = self.u
+        rows = np.arange(K)
+        u_ext, xy_s, nT_s, fd, j_ext = u[js].copy(), xy[rows, js].copy(), nT[rows, js].copy(), fd.copy(), js.copy()
+        # tangent toward the root: the normal turned by 90 degrees, oriented along the last steep chord
+        t_js = np.stack([-nT[rows, js, 1], nT[rows, js, 0]], -1)
+        sgn = np.sign(np.sum(t_js * (xy[rows, js] - xy[rows, js - d]), -1))
+
+        def excess(P, N, sg, st):    # radial component of the unit tangent toward the root, minus steep
+            t = sg[:, None] * np.stack([-N[:, 1], N[:, 0]], -1)
+            return -np.sum(t * P, -1) / np.linalg.norm(P, axis=-1) - st
+
+        ja = np.full(K, -1)
+        for off in (0, -1, -2):     # the bracket (js + off d, js + (off + 1) d) nearest the scan's end
+            a, b = js + off * d, js + (off + 1) * d
+            inside = (a >= 0) & (a < M) & (b >= 0) & (b < M)
+            a_c, b_c = np.clip(a, 0, M - 1), np.clip(b, 0, M - 1)
+            ga = excess(xy[rows, a_c], nT[rows, a_c], sgn, steep)
+            gb = excess(xy[rows, b_c], nT[rows, b_c], sgn, steep)
+            with np.errstate(invalid="ignore"):
+                ok = (ja < 0) & inside & (sgn != 0) & (ga >= 0) & (gb < 0)
+            ja = np.where(ok, a, ja)
+        f = np.flatnonzero(ja >= 0)
+        if len(f) == 0:
+            return u_ext, xy_s, nT_s, fd, j_ext
+        a = ja[f]
+        th_row = self.theta[f]
+
+        def exact(uq):
+            th0 = np.array([np.interp(uq[i], u, th_row[i]) for i in range(len(f))])
+            _, r, n = _solve_theta(self.gp, self.name, self.z[f], uq, th0)
+            return self._place(r, n)
+
+        def fun(uq):
+            return excess(*exact(uq), sgn[f], steep[f])
+        ua, ub = u[a], u[a + d]
+        ue = _illinois(fun, ua, ub, fun(ua), fun(ub))
+        P, N = exact(ue)
+        Pm, _ = exact(ue - d * h)
+        good = np.all(np.isfinite(P), -1) & np.all(np.isfinite(Pm), -1)
+        f = f[good]
+        u_ext[f], xy_s[f], nT_s[f] = ue[good], P[good], N[good]
+        fd[f] = (P[good] - Pm[good]) / (d * h)
+        j_ext[f] = a[good]          # the last grid point on the exact side of u_ext
+        return u_ext, xy_s, nT_s, fd, j_ext
 
     def _place(self, r, n):
         c, s = math.cos(self.rot), math.sin(self.rot)
@@ -232,8 +292,14 @@ class _Flank:
         d = -self.tip_sign
         beyond = (uq2 - self.u_ext[:, None]) * d > 0
         uc = np.where(beyond, self.u_ext[:, None], uq2)
-        th0 = np.stack([np.interp(uc[k], self.u, np.where(self.exact[k], self.theta[k], np.nan))
-                        for k in range(len(self.z))])
+        # the guesses from the exact grid points and the one just beyond u_ext (u_ext lies between
+        # grid points, :meth:`_junction`); the last exact grid point's where that one is not finite
+        th_ok = np.where(self.exact, self.theta, np.nan)
+        rows = np.arange(len(self.z))
+        j_next = np.clip(self.j_ext + d, 0, len(self.u) - 1).astype(int)
+        th_ok[rows, j_next] = np.where(np.isfinite(self.theta[rows, j_next]), self.theta[rows, j_next],
+                                       self.theta[rows, self.j_ext])
+        th0 = np.stack([np.interp(uc[k], self.u, th_ok[k]) for k in range(len(self.z))])
         Z = np.broadcast_to(self.z[:, None], uq2.shape)
         _, r, n = _solve_theta(self.gp, self.name, Z, uc, np.where(np.isfinite(th0), th0, 0.0))
         xy, nT = self._place(r, n)
