@@ -68,3 +68,24 @@ def test_repair_straightens_only_what_folds_and_leaves_every_element_valid():
     untouched = ~np.isin(mesh.t2e, moved).any(axis=0)
     assert untouched.any()
     np.testing.assert_array_equal(after[untouched], before[untouched])
+
+
+def test_repair_keeps_the_boundary_curved_where_straightening_the_inside_is_enough():
+    """An element folded by one of its interior mid-side nodes gets its interior edges straightened,
+    and the boundary's curved mid-side nodes (on the CAD surface in a real mesh) stay where they are."""
+    mesh = _curved_cube(0.02)
+    nv = mesh.nvertices
+    boundary = np.zeros(mesh.edges.shape[1], bool)
+    boundary[np.unique(mesh.f2e[:, mesh.boundary_facets()])] = True
+    inner = np.flatnonzero(~boundary)
+    X = mesh.doflocs.copy()
+    # an interior edge of elements that have boundary edges too (straightening them whole moves those)
+    e = next(k for k in inner if boundary[mesh.t2e[:, np.isin(mesh.t2e, k).any(axis=0)]].any())
+    X[:, nv + e] += 0.6 * 0.25e-3 * np.array([1.0, -1.0, 1.0])      # folds the elements around edge e
+    folded = MeshTet2(X, mesh.t)
+    nodes = element_nodes(folded)
+    assert jacobian_ratio_bound(X, nodes).min() < 0
+    Y, rep = straighten_folded(folded)
+    assert jacobian_ratio_bound(Y, nodes).min() >= JACOBIAN_RATIO_MIN
+    assert rep["edges_straightened_for_validity"] > 0 and rep["boundary_edges_straightened"] == 0
+    np.testing.assert_array_equal(Y[:, nv + np.flatnonzero(boundary)], X[:, nv + np.flatnonzero(boundary)])

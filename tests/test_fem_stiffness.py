@@ -123,3 +123,19 @@ def test_independent_coarser_mesh_gives_the_same_stiffness(pair):
     # default gives 1.11e8 there), 2 % on HX2: coarse-mesh discretisation, converging (docs/fem.md)
     assert r.K_N_per_m == pytest.approx(pair["res"].K_N_per_m, rel=0.06)
     assert r.K_N_per_m > pair["res"].K_N_per_m           # coarser is stiffer (monotone convergence)
+
+
+def test_a_point_is_on_the_meshed_flank_within_its_facets_own_offset():
+    """A flank facet the P2 repair straightened is a chord, off the analytic flank by its sag (the
+    surface's ``offset`` at its mid-side nodes): contact points located on it count as on the
+    meshed flank within that sag; on a facet that follows the flank, only within the tolerance."""
+    sag = 300e-6
+    surface = dict(nodes=np.arange(12), table=np.array([[0, 1, 2, 3, 4, 5], [6, 7, 8, 9, 10, 11]]),
+                   offset=np.where(np.arange(12) == 4, sag, 0.0))
+    facet = np.array([0, 0, 1, 1])
+    dist = np.array([250e-6, 400e-6, 250e-6, 10e-6])
+    on = MS._on_meshed_flank(surface, (facet, None, None, dist), 20e-6)
+    np.testing.assert_array_equal(on, [True, False, False, True])
+    restricted = MS.restrict_surface(dict(surface, X=np.zeros((3, 12)), normals=np.zeros((3, 12)),
+                                          G=np.eye(12), G_far=None), np.zeros(3), 1.0)
+    np.testing.assert_array_equal(restricted["offset"], surface["offset"])
