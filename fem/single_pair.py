@@ -100,18 +100,17 @@ def prepare_body(pair, which: str, path_points, spec: MeshSpec, E: float, nu: fl
     t_assemble = time.perf_counter() - t0 - t_mesh
     facets = candidate_facets(vm, path_points, candidate_radius)
 
-    off_flank = []
+    projected = {}
 
-    def normal_fn(X):
-        _, n, _, _, d = project_to_flank(pair, which, X)
-        off_flank.append(d)
+    def normal_fn(X):     # the analytic normals at the candidate nodes, keeping their distance from it
+        _, n, _, _, projected["distance"] = project_to_flank(pair, which, X)
         return n
 
     surf = prepare_surface(body, facets, normal_fn=normal_fn,
                            depth=near_field_model(near_field).depth(spec.h_contact))
     # a candidate node's distance from the analytic flank: 0 where projected, the chord's sag at
     # the mid-side nodes of an edge the P2 repair straightened (fem.p2_validity)
-    offset = off_flank[-1] if off_flank else np.zeros(surf.nodes.size)
+    offset = projected["distance"]
     quality["contact_flank_offset_max_m"] = float(offset.max(initial=0.0))
     t_fact = t_assemble + body.factorise_s
     t_infl = time.perf_counter() - t0 - t_mesh - t_fact
