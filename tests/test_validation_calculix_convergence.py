@@ -102,3 +102,13 @@ def test_four_sizes_extrapolate_from_the_finest_three_and_give_every_triples_ord
     assert md.count("| no | ") == 1 and re.search(r"^\| 1\.146 \|.*\| no \|", md, re.M)
     triples = re.search(r"each three consecutive sizes, finest first: (.*) \(nan", md).group(1)
     assert [float(x) for x in re.findall(r"mm: ([\d.]+)", triples)] == pytest.approx([1.5, 1.5], abs=1e-3)
+
+
+def test_the_commands_give_a_band_far_field_or_growth_that_is_not_the_default(tmp_path):
+    files = [_write(tmp_path, f"run{k}", _angle(24, f, _power_law(f), band=0.8e-3)) for k, f in enumerate((4.0, 2.8))]
+    md = report(DESIGN, files)
+    commands = re.findall(r"^    (python -m validation\.calculix_ltca .*)$", md, re.M)
+    assert len(commands) == 2 and all("--band-mm 0.8 --no-single" in c for c in commands)
+    assert not any("--size-max-mm" in c or "--growth" in c for c in commands)   # 12 mm and 0.15: the design's
+    default = report(DESIGN, [_write(tmp_path, "wide", _angle(24, 9.0, _power_law(9.0)))])
+    assert "--factor 9 --no-single" in default

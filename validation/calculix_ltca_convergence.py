@@ -53,12 +53,18 @@ MIN_ORDER = 1.0
 UNRESOLVED_FRACTION = 0.5
 
 
+def default_sizes(design):
+    """:func:`validation.calculix_ltca.sizes_for` at factor 1 and no size options: the Hertz
+    half-width as ``h_contact`` and the default band, far-field size and growth."""
+    pair = gear_types.from_design(design)
+    ns = argparse.Namespace(factor=1.0, band_mm=None, size_max_mm=None, growth=None)
+    return sizes_for(design, pair, ns)
+
+
 def hertz_half_width(design) -> float:
     """The size [m] that ``--factor`` multiplies: the smallest Hertz half-width at the design load
     (:func:`validation.calculix_ltca.sizes_for` at factor 1)."""
-    pair = gear_types.from_design(design)
-    ns = argparse.Namespace(factor=1.0, band_mm=None, size_max_mm=None, growth=None)
-    return sizes_for(design, pair, ns).h_contact
+    return default_sizes(design).h_contact
 
 
 def unresolved_contact_slope(design, rec) -> float:
@@ -103,16 +109,28 @@ def check_same_model(runs) -> None:
             raise ValueError(f"angle {a['index']}: {r['file']} and {a['file']} differ in {', '.join(bad)}")
 
 
-def command(design_path, r, factor: float) -> str:
-    """The ``validation.calculix_ltca`` options that give run ``r``'s CalculiX model at its angle."""
+#: record size key, ``validation.calculix_ltca`` option, option value per record value
+SIZE_OPTIONS = (("band_m", "--band-mm", 1e3), ("h_max_m", "--size-max-mm", 1e3), ("growth", "--growth", 1.0))
+
+
+def command(design_path, r, factor: float, defaults=None) -> str:
+    """The ``validation.calculix_ltca`` options that give run ``r``'s CalculiX model at its angle;
+    ``defaults``: :func:`default_sizes` of the design, whose band, far-field size and growth need no
+    option (None: every size is the default)."""
     sets = "".join(f" --set '{s}'" for s in r["overrides"])
-    return (f"python -m validation.calculix_ltca {design_path}{sets} --index {r['index']} --factor {factor:g} "
-            "--no-single --threads 1")
+    sizes = ""
+    if defaults is not None:
+        default = dict(band_m=defaults.band, h_max_m=defaults.h_max, growth=defaults.growth)
+        sizes = "".join(f" {opt} {scale * r['sizes'][key]:.6g}" for key, opt, scale in SIZE_OPTIONS
+                        if not math.isclose(r["sizes"][key], default[key], rel_tol=1e-9))
+    return (f"python -m validation.calculix_ltca {design_path}{sets} --index {r['index']} --factor {factor:g}"
+            f"{sizes} --no-single --threads 1")
 
 
-def angle_section(design_path, runs, b_m: float, assumed_order: float | None, slope: float) -> tuple[list, dict]:
+def angle_section(design_path, runs, b_m: float, assumed_order: float | None, slope: float,
+                  defaults=None) -> tuple[list, dict]:
     """Markdown lines of one angle and its summary (the extrapolation and the ratios); ``slope``:
-    :func:`unresolved_contact_slope` [rad] of the angle."""
+    :func:`unresolved_contact_slope` [rad] of the angle; ``defaults``: as :func:`command`."""
     check_same_model(runs)
     theta0 = runs[0]["rotation_unloaded_rad"]
     used, seen = [], set()
@@ -143,7 +161,7 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None, sl
     summary = dict(index=a["index"], phi_deg=a["phi_deg"], n=len(used), ours=ours, indep=indep, theta0=theta0)
     lines += ["", "Commands that build each run's CalculiX model (with `--out DIR --stem NAME`, the records copied "
               "to the file listed; a run made by `--angles 2` without `--no-single` has the same all-pairs model):", ""]
-    lines += [f"    {command(design_path, r, r['sizes']['h_contact_m'] / b_m)}"
+    lines += [f"    {command(design_path, r, r['sizes']['h_contact_m'] / b_m, defaults)}"
               for r in sorted(runs, key=lambda r: -r["sizes"]["h_contact_m"])]
     lines.append("")
     if len(used) < 2:
@@ -217,7 +235,8 @@ def report(design_path, paths) -> str:
     """results/validation/calculix_ltca_convergence.md of the design file ``design_path`` from the
     records files ``paths``."""
     design = load_design(design_path)
-    b_m = hertz_half_width(design)
+    defaults = default_sizes(design)
+    b_m = defaults.h_contact
     runs = load_runs(paths, design.name)
     if not runs:
         raise ValueError(f"no records of {design.name} in {', '.join(map(str, paths))}")
@@ -236,7 +255,7 @@ def report(design_path, paths) -> str:
     three = [i for i in sorted(runs) if len({round(r["sizes"]["h_contact_m"], 12) for r in runs[i]}) >= 3]
     for i in three + [i for i in sorted(runs) if i not in three]:
         sections[i] = angle_section(design_path, runs[i], b_m, order if i not in three else None,
-                                    unresolved_contact_slope(design, runs[i][-1]))
+                                    unresolved_contact_slope(design, runs[i][-1]), defaults)
         res = sections[i][1].get("res")
         if order is None and res is not None and res.asymptotic and not res.order_assumed:
             order = res.order
