@@ -110,5 +110,6 @@ def test_the_commands_give_a_band_far_field_or_growth_that_is_not_the_default(tm
     commands = re.findall(r"^    (python -m validation\.calculix_ltca .*)$", md, re.M)
     assert len(commands) == 2 and all("--band-mm 0.8 --no-single" in c for c in commands)
     assert not any("--size-max-mm" in c or "--growth" in c for c in commands)   # 12 mm and 0.15: the design's
+    assert "band half-width 0.8 mm, far field 12 mm, growth 0.15 (the design's: 1 mm, 12 mm, 0.15)" in md
     default = report(DESIGN, [_write(tmp_path, "wide", _angle(24, 9.0, _power_law(9.0)))])
     assert "--factor 9 --no-single" in default

@@ -164,6 +164,12 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None, sl
     lines += [f"    {command(design_path, r, r['sizes']['h_contact_m'] / b_m, defaults)}"
               for r in sorted(runs, key=lambda r: -r["sizes"]["h_contact_m"])]
     lines.append("")
+    if defaults is not None:
+        sz = a["sizes"]
+        lines.append(f"- off the paths, every run: band half-width {1e3 * sz['band_m']:g} mm, far field "
+                     f"{1e3 * sz['h_max_m']:g} mm, growth {sz['growth']:g} (the design's: {1e3 * defaults.band:g} mm, "
+                     f"{1e3 * defaults.h_max:g} mm, {defaults.growth:g}); the extrapolation is to h -> 0 with these "
+                     "fixed, and carries their error")
     if len(used) < 2:
         lines.append(f"One size only: no extrapolation. Ours coupled {1e6 * ours:.2f} urad.")
         return lines + [""], summary
