@@ -54,17 +54,12 @@ UNRESOLVED_FRACTION = 0.5
 
 
 def default_sizes(design):
-    """:func:`validation.calculix_ltca.sizes_for` at factor 1 and no size options: the Hertz
-    half-width as ``h_contact`` and the default band, far-field size and growth."""
+    """:func:`validation.calculix_ltca.sizes_for` at factor 1 and no size options: ``h_contact`` the
+    size [m] that ``--factor`` multiplies (the smallest Hertz half-width at the design load), and the
+    default band, far-field size and growth."""
     pair = gear_types.from_design(design)
     ns = argparse.Namespace(factor=1.0, band_mm=None, size_max_mm=None, growth=None)
     return sizes_for(design, pair, ns)
-
-
-def hertz_half_width(design) -> float:
-    """The size [m] that ``--factor`` multiplies: the smallest Hertz half-width at the design load
-    (:func:`validation.calculix_ltca.sizes_for` at factor 1)."""
-    return default_sizes(design).h_contact
 
 
 def unresolved_contact_slope(design, rec) -> float:
@@ -109,29 +104,28 @@ def check_same_model(runs) -> None:
             raise ValueError(f"angle {a['index']}: {r['file']} and {a['file']} differ in {', '.join(bad)}")
 
 
-#: record size key, ``validation.calculix_ltca`` option, option value per record value
-SIZE_OPTIONS = (("band_m", "--band-mm", 1e3), ("h_max_m", "--size-max-mm", 1e3), ("growth", "--growth", 1.0))
+#: record size key, its MeshSizes field, ``validation.calculix_ltca`` option, option value per record value
+SIZE_OPTIONS = (("band_m", "band", "--band-mm", 1e3), ("h_max_m", "h_max", "--size-max-mm", 1e3),
+                ("growth", "growth", "--growth", 1.0))
 
 
-def command(design_path, r, factor: float, defaults=None) -> str:
+def command(design_path, r, factor: float, defaults) -> str:
     """The ``validation.calculix_ltca`` options that give run ``r``'s CalculiX model at its angle;
     ``defaults``: :func:`default_sizes` of the design, whose band, far-field size and growth need no
-    option (None: every size is the default)."""
+    option."""
     sets = "".join(f" --set '{s}'" for s in r["overrides"])
-    sizes = ""
-    if defaults is not None:
-        default = dict(band_m=defaults.band, h_max_m=defaults.h_max, growth=defaults.growth)
-        sizes = "".join(f" {opt} {scale * r['sizes'][key]:.6g}" for key, opt, scale in SIZE_OPTIONS
-                        if not math.isclose(r["sizes"][key], default[key], rel_tol=1e-9))
+    sizes = "".join(f" {opt} {scale * r['sizes'][key]:.6g}" for key, field, opt, scale in SIZE_OPTIONS
+                    if not math.isclose(r["sizes"][key], getattr(defaults, field), rel_tol=1e-9))
     return (f"python -m validation.calculix_ltca {design_path}{sets} --index {r['index']} --factor {factor:g}"
             f"{sizes} --no-single --threads 1")
 
 
-def angle_section(design_path, runs, b_m: float, assumed_order: float | None, slope: float,
-                  defaults=None) -> tuple[list, dict]:
-    """Markdown lines of one angle and its summary (the extrapolation and the ratios); ``slope``:
-    :func:`unresolved_contact_slope` [rad] of the angle; ``defaults``: as :func:`command`."""
+def angle_section(design_path, runs, defaults, assumed_order: float | None, slope: float) -> tuple[list, dict]:
+    """Markdown lines of one angle and its summary (the extrapolation and the ratios); ``defaults``:
+    :func:`default_sizes` of the design (its ``h_contact`` is the Hertz half-width b); ``slope``:
+    :func:`unresolved_contact_slope` [rad] of the angle."""
     check_same_model(runs)
+    b_m = defaults.h_contact
     theta0 = runs[0]["rotation_unloaded_rad"]
     used, seen = [], set()
     for r in runs:
@@ -164,12 +158,11 @@ def angle_section(design_path, runs, b_m: float, assumed_order: float | None, sl
     lines += [f"    {command(design_path, r, r['sizes']['h_contact_m'] / b_m, defaults)}"
               for r in sorted(runs, key=lambda r: -r["sizes"]["h_contact_m"])]
     lines.append("")
-    if defaults is not None:
-        sz = a["sizes"]
-        lines.append(f"- off the paths, every run: band half-width {1e3 * sz['band_m']:g} mm, far field "
-                     f"{1e3 * sz['h_max_m']:g} mm, growth {sz['growth']:g} (the design's: {1e3 * defaults.band:g} mm, "
-                     f"{1e3 * defaults.h_max:g} mm, {defaults.growth:g}); the extrapolation is to h -> 0 with these "
-                     "fixed, and carries their error")
+    sz = a["sizes"]
+    lines.append(f"- off the paths, every run: band half-width {1e3 * sz['band_m']:g} mm, far field "
+                 f"{1e3 * sz['h_max_m']:g} mm, growth {sz['growth']:g} (the design's: {1e3 * defaults.band:g} mm, "
+                 f"{1e3 * defaults.h_max:g} mm, {defaults.growth:g}); the extrapolation is to h -> 0 with these "
+                 "fixed, and carries their error")
     if len(used) < 2:
         lines.append(f"One size only: no extrapolation. Ours coupled {1e6 * ours:.2f} urad.")
         return lines + [""], summary
@@ -260,8 +253,8 @@ def report(design_path, paths) -> str:
     sections, order = {}, None
     three = [i for i in sorted(runs) if len({round(r["sizes"]["h_contact_m"], 12) for r in runs[i]}) >= 3]
     for i in three + [i for i in sorted(runs) if i not in three]:
-        sections[i] = angle_section(design_path, runs[i], b_m, order if i not in three else None,
-                                    unresolved_contact_slope(design, runs[i][-1]), defaults)
+        sections[i] = angle_section(design_path, runs[i], defaults, order if i not in three else None,
+                                    unresolved_contact_slope(design, runs[i][-1]))
         res = sections[i][1].get("res")
         if order is None and res is not None and res.asymptotic and not res.order_assumed:
             order = res.order
