@@ -139,20 +139,15 @@ def restrict_surface(surface: dict, centre, radius) -> dict:
     G_far = surface.get("G_far")
     return dict(table=inv.reshape(sub.shape), nodes=surface["nodes"][loc], X=X[:, loc],
                 normals=surface["normals"][:, loc], G=surface["G"][np.ix_(loc, loc)],
-                G_far=None if G_far is None else G_far[np.ix_(loc, loc)], offset=_offset(surface)[loc], local=loc)
-
-
-def _offset(surface: dict) -> np.ndarray:
-    """Distance [m] of each node of a candidate surface from the analytic flank (zeros if not kept)."""
-    return surface.get("offset", np.zeros(surface["nodes"].size))
+                G_far=None if G_far is None else G_far[np.ix_(loc, loc)], offset=surface["offset"][loc], local=loc)
 
 
 def _on_meshed_flank(surface: dict, loc, tol):
     """Whether located points (``loc``: facet, xi, eta, distance) lie on the meshed flank: within
-    ``tol`` of it, more by the facet's own distance from the analytic flank (a straightened facet
-    is a chord, off the flank by its sag)."""
+    ``tol`` of it, more by the facet's own distance from the analytic flank (the surface's ``offset``
+    per node: a straightened facet is a chord, off the flank by its sag)."""
     facet, d = loc[0], loc[3]
-    return d <= tol + _offset(surface)[surface["table"][facet]].max(axis=1)
+    return d <= tol + surface["offset"][surface["table"][facet]].max(axis=1)
 
 
 def _surface(d: dict) -> ContactSurface:

@@ -179,8 +179,8 @@ def summary(r) -> dict:
         edges_straightened_gear=b[1]["quality"]["edges_straightened_for_validity"],
         # the candidate flank nodes' largest distance from the analytic flank (the sag of the
         # flank facets the repair straightened; contact is located on them within it)
-        contact_flank_offset_max_m_pinion=b[0]["quality"].get("contact_flank_offset_max_m", 0.0),
-        contact_flank_offset_max_m_gear=b[1]["quality"].get("contact_flank_offset_max_m", 0.0),
+        contact_flank_offset_max_m_pinion=b[0]["quality"]["contact_flank_offset_max_m"],
+        contact_flank_offset_max_m_gear=b[1]["quality"]["contact_flank_offset_max_m"],
         mesh_time_s=float(b[0]["timing"]["mesh_s"] + b[1]["timing"]["mesh_s"]),
         factorise_time_s=float(b[0]["timing"]["assemble_factorise_s"] + b[1]["timing"]["assemble_factorise_s"]),
         influence_time_s=float(b[0]["timing"]["influence_s"] + b[1]["timing"]["influence_s"]),
