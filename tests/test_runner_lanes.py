@@ -8,6 +8,7 @@ beside the excitation and dynamics does the same on the default design).
 import pytest
 
 from chains import TABLE2_SHORT, chain_summaries
+from report import report_stage
 
 from conftest import write_variant
 
@@ -27,8 +28,6 @@ def test_stages_side_by_side_give_the_sequential_numbers(tmp_path):
 def test_a_stage_failing_in_a_lane_raises_its_own_error(tmp_path, monkeypatch):
     """The report stage computes last, alone in its lane: its error reaches the caller (it was lost
     once the loop ended, and the run died on a KeyError for the stage's missing report)."""
-    from report import report_stage
-
     def fails(design, inputs, ctx):
         raise RuntimeError("the report stage failed")
 
